@@ -1,0 +1,20 @@
+//! Rigid-body geometry shared by every calibd crate.
+//!
+//! Poses are `nalgebra::Isometry3<f64>` (SE(3)) and [`Pose2`] (SE(2)); a [`Trajectory`] is a
+//! time-ordered list of stamped SE(3) poses with proper (geodesic) interpolation between them,
+//! read from and written to TUM files.
+
+mod error;
+mod pose2;
+mod se3;
+mod trajectory;
+mod tum;
+
+pub use error::GeomError;
+pub use pose2::{normalize_angle, Pose2};
+pub use se3::{interpolate, se3_exp, se3_log, yaw_of, pose_from_xyz_rpy, rpy_of};
+pub use trajectory::{StampedPose, Trajectory};
+pub use tum::{read_tum, write_tum, parse_tum, format_tum};
+
+/// 3D rigid transform (rotation + translation), `p_parent = T · p_child`.
+pub type Pose3 = nalgebra::Isometry3<f64>;
