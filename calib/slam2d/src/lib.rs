@@ -1,1 +1,34 @@
-//! calib-slam2d
+//! calib-slam2d: laser + odometry SLAM with a GMapping-style Rao-Blackwellized particle filter
+//! (Grisetti, Stachniss, Burgard 2007). Its output, the corrected robot trajectory, is the
+//! reference every camera is aligned to.
+//!
+//! The filter ([`Slam`]) takes a [`SlamInput`] (scans with odometry at their stamps, the laser
+//! mount); [`tape::read_tape`] builds one from a drive tape; [`output::write_dir`] writes the
+//! trajectory (TUM), the map (PGM + YAML) and the diagnostics (JSON).
+
+mod beams;
+mod config;
+mod diagnostics;
+mod drift;
+mod error;
+mod filter;
+pub mod grid;
+mod input;
+pub mod matcher;
+mod motion;
+pub mod output;
+mod particle;
+mod proposal;
+pub mod resample;
+mod trajectory;
+
+pub use beams::{Beams, Ray};
+pub use config::SlamConfig;
+pub use diagnostics::{Diagnostics, UpdateDiag};
+pub use drift::Drift;
+pub use error::SlamError;
+pub use filter::{Slam, SlamResult};
+pub use input::{InputReport, Scan, SlamInput, GAP_FACTOR};
+pub use motion::MotionModel;
+pub use particle::{Node, Particle};
+pub use trajectory::CorrectedTrajectory;
