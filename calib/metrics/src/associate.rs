@@ -3,7 +3,8 @@
 //! The rule is evo's: every pose of the trajectory with fewer poses is matched to the pose of the
 //! other whose stamp is nearest (the earlier one on a tie), when the two stamps differ by at most
 //! `max_diff`. With [`SyncMethod::Interpolate`] the denser trajectory is instead interpolated
-//! (geodesic SE(3)) at the matched stamps of the sparser one.
+//! (geodesic SE(3)) at the stamps of the sparser one, where its poses just before and just after
+//! the stamp both lie within `max_diff` of it (unlike evo, which also bridges gaps).
 
 use crate::MetricsError;
 use calib_geom::{Pose3, Trajectory};
@@ -16,7 +17,8 @@ pub enum SyncMethod {
     /// The pose with the nearest stamp (evo's default).
     #[default]
     Nearest,
-    /// The pose interpolated at the sparser trajectory's stamp.
+    /// The pose interpolated at the sparser trajectory's stamp, between neighbours both within
+    /// `max_diff` of it.
     Interpolate,
 }
 
@@ -73,10 +75,9 @@ pub fn associate(
         .poses()
         .iter()
         .filter_map(|s| {
-            let j = dense.nearest(s.t, cfg.max_diff)?;
             let d = match cfg.method {
-                SyncMethod::Nearest => dense.poses()[j].pose,
-                SyncMethod::Interpolate => dense.pose_at(s.t)?,
+                SyncMethod::Nearest => dense.poses()[dense.nearest(s.t, cfg.max_diff)?].pose,
+                SyncMethod::Interpolate => interpolated(dense, s.t, cfg.max_diff)?,
             };
             let (reference, estimate) = if reference_is_sparse {
                 (s.pose, d)
@@ -98,6 +99,22 @@ pub fn associate(
         });
     }
     Ok(pairs)
+}
+
+/// The pose of `traj` at `t`, interpolated between the poses just before and just after `t` when
+/// both lie within `max_diff` of it (so no gap in the trajectory is bridged).
+fn interpolated(traj: &Trajectory, t: f64, max_diff: f64) -> Option<Pose3> {
+    let poses = traj.poses();
+    let i = poses.partition_point(|p| p.t < t);
+    let next = poses.get(i)?;
+    if next.t == t {
+        return Some(next.pose);
+    }
+    let prev = poses.get(i.checked_sub(1)?)?;
+    if t - prev.t > max_diff || next.t - t > max_diff {
+        return None;
+    }
+    traj.pose_at(t)
 }
 
 #[cfg(test)]
@@ -151,14 +168,16 @@ mod tests {
 
     #[test]
     fn interpolates_the_denser_trajectory() {
-        let reference = line(&[0.0, 0.1, 0.2, 0.3]);
-        let estimate = line(&[0.05, 0.12]);
+        // 0.95 lies in a 0.6 s gap of the reference: not bridged.
+        let reference = line(&[0.0, 0.1, 0.2, 0.3, 0.6, 1.2]);
+        let estimate = line(&[0.05, 0.13, 0.3, 0.95]);
         let cfg = SyncConfig {
             method: SyncMethod::Interpolate,
-            max_diff: 0.05,
+            max_diff: 0.08,
         };
         let pairs = associate(&reference, &estimate, &cfg).unwrap();
-        assert_eq!(pairs.len(), 2);
+        let stamps: Vec<f64> = pairs.iter().map(|p| p.t).collect();
+        assert_eq!(stamps, [0.05, 0.13, 0.3]);
         for p in &pairs {
             assert!((p.reference.translation.x - p.t).abs() < 1e-12);
         }

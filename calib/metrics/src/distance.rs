@@ -13,8 +13,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct DistanceConfig {
-    /// A stamp of the sparser trajectory is used when the denser one has a pose within this many
-    /// seconds; default 0.1.
+    /// A stamp of the sparser trajectory is used when the denser one has poses at most this many
+    /// seconds before and after it (gaps are not bridged); default 0.1.
     pub max_diff: f64,
     /// Alignment of the estimate; default `none` (both trajectories in one frame).
     pub align: Alignment,
