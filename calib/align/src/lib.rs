@@ -1,1 +1,30 @@
-//! calib-align
+//! calib-align: where a camera sits on the robot, from the robot's trajectory (laser SLAM,
+//! base_link in map) and the camera's own trajectory (visual SLAM, optical frame), with no
+//! shared view and no target.
+//!
+//! [`align`] runs the whole method: the thesis's steps (time sync, optical-to-body, trajectory
+//! plane, initial yaw, particle swarm, configured height) and past them a closed-form planar
+//! hand-eye solution, a robust refinement with time offset and scale, the floor plane,
+//! uncertainty and the drive's observability checks. Each step is its own module.
+
+mod align;
+pub mod config;
+pub mod degenerate;
+mod error;
+pub mod floor;
+pub mod handeye_planar;
+pub mod initial_yaw;
+pub mod optical;
+pub mod plane;
+pub mod pso;
+pub mod observability;
+pub mod refine;
+pub mod result;
+pub mod sync;
+pub mod synth;
+pub mod uncertainty;
+
+pub use config::{AlignConfig, FloorConfig, ObservabilityConfig, PsoConfig, RansacConfig, RefineConfig, UncertaintyConfig};
+pub use error::AlignError;
+pub use align::align;
+pub use result::{CameraMount, HeightSource, StdDev, ThesisResult, Verdict};
