@@ -78,6 +78,23 @@ mod tests {
     use nalgebra::{Translation3, UnitQuaternion};
 
     #[test]
+    fn config_reads_from_toml_with_defaults() {
+        let cfg: AteConfig = toml::from_str("align = \"sim3\"\n[sync]\nmax_diff = 0.02\n").unwrap();
+        assert_eq!(cfg.align, Alignment::Sim3);
+        assert_eq!(
+            cfg.sync,
+            SyncConfig {
+                max_diff: 0.02,
+                ..Default::default()
+            }
+        );
+        assert_eq!(
+            toml::from_str::<AteConfig>("").unwrap(),
+            AteConfig::default()
+        );
+    }
+
+    #[test]
     fn zero_after_aligning_a_moved_copy() {
         let reference = wiggle(300);
         let g = Similarity3::from_parts(

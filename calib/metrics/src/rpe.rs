@@ -27,6 +27,12 @@ impl DeltaUnit {
     }
 }
 
+impl std::fmt::Display for DeltaUnit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl FromStr for DeltaUnit {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {

@@ -19,6 +19,16 @@ pub enum Alignment {
     Sim3,
 }
 
+impl std::fmt::Display for Alignment {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::None => "none",
+            Self::Se3 => "se3",
+            Self::Sim3 => "sim3",
+        })
+    }
+}
+
 impl FromStr for Alignment {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
@@ -184,6 +194,9 @@ mod tests {
     #[test]
     fn alignment_names_parse() {
         assert_eq!("SIM3".parse::<Alignment>(), Ok(Alignment::Sim3));
+        for a in [Alignment::None, Alignment::Se3, Alignment::Sim3] {
+            assert_eq!(a.to_string().parse::<Alignment>(), Ok(a));
+        }
         assert!("affine"
             .parse::<Alignment>()
             .unwrap_err()
