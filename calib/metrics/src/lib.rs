@@ -7,6 +7,8 @@
 //! error at floor marks reached during a drive ([`compare_reference_points`]). Association and
 //! alignment follow evo's rules, so the numbers equal evo's.
 
+#![warn(missing_docs)]
+
 mod associate;
 mod ate;
 mod distance;

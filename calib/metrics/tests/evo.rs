@@ -56,7 +56,7 @@ fn same_stats(ours: &Stats, theirs: &Value, what: &str) {
     }
 }
 
-/// With SE(3) and Sim(3) alignment: ATE, RPE over 1 frame (translation and rotation) and over
+/// With SE(3) and Sim(3) alignment: ATE (translation and rotation), RPE over 1 frame (translation and rotation) and over
 /// 0.05 m of path, and the mean distance after interpolation (evo's interpolating association;
 /// evo interpolates positions linearly, we on the SE(3) geodesic, which differs by far less than
 /// `TOL` between poses 10 ms apart).
@@ -85,6 +85,11 @@ fn check_against_evo(reference: &Path, estimate: &Path) {
             a.alignment.scaling()
         );
         same_stats(&a.translation, &theirs["ate"], &format!("{name} ATE (m)"));
+        same_stats(
+            &a.rotation_deg,
+            &theirs["ate_r_deg"],
+            &format!("{name} ATE rotation (deg)"),
+        );
         let p = rpe(
             &r,
             &e,

@@ -1,4 +1,4 @@
-"""Prints evo's ATE, RPE (delta 1 frame and 0.05 m) and interpolated-APE statistics for one reference/estimate pair as JSON.
+"""Prints evo's ATE (translation, rotation), RPE (delta 1 frame and 0.05 m) and interpolated-APE statistics for one reference/estimate pair as JSON.
 
 Usage: python3 evo_reference.py REF EST {se3,sim3}
 Used by tests/evo.rs to check calib-metrics against evo (PyPI `evo`).
@@ -49,6 +49,8 @@ def main(ref_path, est_path, align):
     ref, est, scale = load_aligned(ref_path, est_path, align, max_diff=0.01)
     ape = metrics.APE(metrics.PoseRelation.translation_part)
     ape.process_data((ref, est))
+    ape_r = metrics.APE(metrics.PoseRelation.rotation_angle_deg)
+    ape_r.process_data((ref, est))
     rpe_t = metrics.RPE(metrics.PoseRelation.translation_part, delta=1, delta_unit=metrics.Unit.frames)
     rpe_t.process_data((ref, est))
     rpe_r = metrics.RPE(metrics.PoseRelation.rotation_angle_deg, delta=1, delta_unit=metrics.Unit.frames)
@@ -64,6 +66,7 @@ def main(ref_path, est_path, align):
         "pairs": int(ref.num_poses),
         "scale": float(scale),
         "ate": stats(ape),
+        "ate_r_deg": stats(ape_r),
         "rpe_t": stats(rpe_t),
         "rpe_r_deg": stats(rpe_r),
         "rpe_t_5cm": stats(rpe_m),
