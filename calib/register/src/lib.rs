@@ -1,1 +1,37 @@
-//! calib-register
+//! Depth-to-color registration for RGB-D cameras.
+//!
+//! A [`DepthColorModel`] (both cameras' intrinsics with plumb_bob distortion and the rigid
+//! depth-to-color transform) comes from a Kinect v2 calibration folder ([`load_kinect2`]), an
+//! Xtion description ([`XtionConfig`]) or code. [`Registration::new`] precomputes the per-pixel
+//! tables once; then per frame [`Registration::register_into`] warps a depth image into the
+//! color camera (z-buffered, holes 0), [`Registration::colorize`] gives each depth pixel its
+//! color and [`Registration::cloud`] back-projects to points in any frame.
+
+mod cloud;
+mod colorize;
+mod depth;
+mod error;
+mod intrinsics;
+mod kinect2;
+mod load;
+mod lut;
+mod model;
+mod occlusion;
+mod register;
+mod xtion;
+pub mod yaml;
+
+pub use cloud::PointCloud;
+pub use colorize::{overlay, ColoredDepth, ColorizeConfig};
+pub use depth::DepthImage;
+pub use error::{RegisterError, Result};
+pub use intrinsics::{Distortion, Intrinsics};
+pub use kinect2::{
+    baseline, from_freenect2, is_kinect2_dir, load_kinect2, Freenect2IrParams, COLOR_SIZE,
+    DEPTH_SIZE,
+};
+pub use load::load_calibration;
+pub use lut::RayTable;
+pub use model::{DepthColorModel, DepthKind};
+pub use register::Registration;
+pub use xtion::{load_xtion, read_camera_info, Extrinsic, XtionConfig, OPENNI_HFOV, OPENNI_VFOV};
