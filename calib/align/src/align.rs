@@ -94,7 +94,7 @@ struct Refined {
 
 /// The coarse clock offset from rotation speeds.
 fn coarse_time_offset(robot: &Trajectory, camera: &Trajectory, cfg: &AlignConfig) -> f64 {
-    sync::estimate_time_offset(robot, camera, cfg.refine.max_time_offset_s, 0.005, 0.5)
+    sync::estimate_time_offset(robot, camera, cfg.refine.max_time_offset_s, 0.02, 0.5)
 }
 
 /// Robust refinement from the closed form (or the swarm), with the bootstrap.

@@ -23,15 +23,34 @@ pub struct PsoResult {
 /// robot's translation (relative to its first pose) and the translation of
 /// `ΔT · T_cam(k) · ΔT⁻¹`; rotations are ignored, as in the thesis.
 pub fn thesis_cost(robot: &[Pose2], camera: &[Pose2], mount: &Pose2) -> f64 {
-    let inv = mount.inverse();
-    robot
-        .iter()
-        .zip(camera)
-        .map(|(a, b)| {
-            let pred = mount.compose(b).compose(&inv);
-            (a.x - pred.x).hypot(a.y - pred.y)
-        })
-        .sum()
+    ThesisCost::new(robot, camera).eval(mount)
+}
+
+/// [`thesis_cost`] with the per-pose sines and cosines computed once, for the swarm.
+pub struct ThesisCost {
+    /// Per time step: robot x, y; camera x, y; cos and sin of the camera's heading.
+    terms: Vec<[f64; 6]>,
+}
+
+impl ThesisCost {
+    /// Prepares the cost of synchronised planar motions (both relative to their first pose).
+    pub fn new(robot: &[Pose2], camera: &[Pose2]) -> Self {
+        Self { terms: robot.iter().zip(camera).map(|(a, b)| [a.x, a.y, b.x, b.y, b.theta.cos(), b.theta.sin()]).collect() }
+    }
+
+    /// The cost of a mount. `ΔT·B·ΔT⁻¹` has translation `R·t_B + (I − R_B)·t` in the plane.
+    pub fn eval(&self, mount: &Pose2) -> f64 {
+        let (s, c) = mount.theta.sin_cos();
+        let (tx, ty) = (mount.x, mount.y);
+        self.terms
+            .iter()
+            .map(|&[ax, ay, bx, by, cb, sb]| {
+                let px = c * bx - s * by + (1.0 - cb) * tx + sb * ty;
+                let py = s * bx + c * by - sb * tx + (1.0 - cb) * ty;
+                ((ax - px).powi(2) + (ay - py).powi(2)).sqrt()
+            })
+            .sum()
+    }
 }
 
 /// Minimises `cost` over three parameters with a seeded global-best swarm. Particles start
@@ -78,7 +97,8 @@ pub fn thesis_pso(robot: &[Pose2], camera: &[Pose2], initial_yaw: f64, cfg: &Pso
     let r: Vec<Pose2> = robot.iter().step_by(step).copied().collect();
     let c: Vec<Pose2> = camera.iter().step_by(step).copied().collect();
     let hw = [cfg.init_xy_m, cfg.init_xy_m, cfg.init_yaw_deg.to_radians()];
-    minimize(|m| thesis_cost(&r, &c, &Pose2::new(m[0], m[1], m[2])), [0.0, 0.0, initial_yaw], hw, cfg)
+    let cost = ThesisCost::new(&r, &c);
+    minimize(|m| cost.eval(&Pose2 { x: m[0], y: m[1], theta: m[2] }), [0.0, 0.0, initial_yaw], hw, cfg)
 }
 
 #[cfg(test)]
@@ -106,6 +126,17 @@ mod tests {
         let mount = Pose2::new(0.25, -0.12, -0.35);
         let cam: Vec<Pose2> = rel.iter().map(|a| mount.inverse().compose(a).compose(&mount)).collect();
         assert!(thesis_cost(&rel, &cam, &mount) < 1e-9);
+        // The fast form equals the pose-composition form of the constraint.
+        let other = Pose2::new(0.4, 0.3, 1.0);
+        let slow: f64 = rel
+            .iter()
+            .zip(&cam)
+            .map(|(a, b)| {
+                let p = other.compose(b).compose(&other.inverse());
+                (a.x - p.x).hypot(a.y - p.y)
+            })
+            .sum();
+        assert!((thesis_cost(&rel, &cam, &other) - slow).abs() < 1e-9 * slow);
         let r = thesis_pso(&rel, &cam, -0.3, &PsoConfig::default());
         assert!((r.best[0] - 0.25).abs() < 1e-4 && (r.best[1] + 0.12).abs() < 1e-4, "{:?}", r.best);
         assert!(normalize_angle(r.best[2] + 0.35).abs() < 1e-5);

@@ -64,7 +64,7 @@ impl<'a> RefineData<'a> {
     pub fn new(robot: &'a Trajectory, times: &[f64], camera: &[Pose3], z: f64, cfg: &RefineConfig) -> Result<Self, AlignError> {
         let span = robot.span().ok_or(AlignError::TooFewPoses { what: "refinement (robot poses)", got: 0, need: 2 })?;
         let rate = if times.len() > 1 { (times.len() - 1) as f64 / (times[times.len() - 1] - times[0]) } else { 1.0 };
-        let step = (rate / cfg.max_rate_hz).floor().max(1.0) as usize;
+        let step = (rate / cfg.max_rate_hz - 1e-6).ceil().max(1.0) as usize;
         let times: Vec<f64> = times.iter().step_by(step).copied().collect();
         let camera: Vec<Pose3> = camera.iter().step_by(step).copied().collect();
         let margin = if cfg.estimate_time_offset { cfg.max_time_offset_s } else { 0.0 };
@@ -98,14 +98,16 @@ impl<'a> RefineData<'a> {
         pose_from_xyz_rpy([p[0], p[1], self.z], [p[3], p[4], p[2]])
     }
 
-    /// The robot's motions over the pairs `sel` for a time offset `dt`.
+    /// The robot's motions over the pairs `sel` for a time offset `dt` (each robot pose
+    /// interpolated once, then the pairs composed).
     fn robot_motions(&self, dt: f64, sel: &[usize]) -> Vec<Pose3> {
         let (t0, t1) = self.robot.span().unwrap_or((0.0, 0.0));
-        let at = |t: f64| self.robot.pose_at((t + dt).clamp(t0, t1)).unwrap_or_else(Pose3::identity);
+        let poses: Vec<Pose3> =
+            self.times.iter().map(|t| self.robot.pose_at((t + dt).clamp(t0, t1)).unwrap_or_else(Pose3::identity)).collect();
         sel.iter()
             .map(|&k| {
                 let (i, j) = self.pairs[k];
-                at(self.times[i]).inverse() * at(self.times[j])
+                poses[i].inverse() * poses[j]
             })
             .collect()
     }
@@ -157,13 +159,20 @@ impl<'a> RefineData<'a> {
         Ok(done.full)
     }
 
+    /// The weighted residuals and their Jacobian (free parameters as columns) over all pairs
+    /// at `p`; rows `6k..6k+6` belong to pair `k`.
+    pub fn linearize(&self, p: [f64; 7], weights: &[[f64; 2]]) -> Result<(DVector<f64>, DMatrix<f64>), AlignError> {
+        let sel: Vec<usize> = (0..self.pairs.len()).collect();
+        let problem = Problem::new(self, p, sel, weights.to_vec());
+        let r = problem.residuals().ok_or_else(|| AlignError::Solver("non-finite residuals".into()))?;
+        let j = problem.jacobian().ok_or_else(|| AlignError::Solver("non-finite Jacobian".into()))?;
+        Ok((r, j))
+    }
+
     /// Covariance `σ²·(JᵀWJ)⁻¹` of the free parameters at `p`, σ² the weighted residual variance;
     /// infinite variances when the information matrix is singular.
     fn covariance(&self, p: [f64; 7], weights: &[[f64; 2]]) -> Result<[[f64; 7]; 7], AlignError> {
-        let sel: Vec<usize> = (0..self.pairs.len()).collect();
-        let problem = Problem::new(self, p, sel, weights.to_vec());
-        let r = problem.residuals().ok_or_else(|| AlignError::Solver("no residuals".into()))?;
-        let j = problem.jacobian().ok_or_else(|| AlignError::Solver("no Jacobian".into()))?;
+        let (r, j) = self.linearize(p, weights)?;
         let dof = (r.len() as f64 - self.free.len() as f64).max(1.0);
         let var = r.norm_squared() / dof;
         let info = j.transpose() * &j;
@@ -181,6 +190,11 @@ impl<'a> RefineData<'a> {
             }
         }
         Ok(cov)
+    }
+
+    /// Indices of the free parameters, in the Jacobian's column order.
+    pub fn free_indices(&self) -> &[usize] {
+        &self.free
     }
 
     /// Camera stamp of thinned pose `i`.

@@ -72,21 +72,29 @@ pub fn check_finite(what: &'static str, traj: &Trajectory) -> Result<(), AlignEr
 /// Coarse time offset (robot clock minus camera clock) by matching rotation speeds.
 ///
 /// The angle of a relative rotation is the same seen from the robot and from any rigidly
-/// mounted camera, so it needs no mount: for each candidate offset in ±`max_s` (step `step_s`)
-/// the squared difference of the rotation angles over `gap_s` is summed, and the best grid
-/// value is refined by a parabola through its neighbours.
+/// mounted camera, so it needs no mount: for each candidate offset the squared difference of
+/// the rotation angles over `gap_s` is summed (camera thinned to 10 Hz). A grid over ±`max_s`
+/// in steps of `step_s`, then a grid a tenth as fine around the best, then a parabola through
+/// the best fine value and its neighbours.
 pub fn estimate_time_offset(robot: &Trajectory, camera: &Trajectory, max_s: f64, step_s: f64, gap_s: f64) -> f64 {
     let cams = camera.poses();
-    let pairs: Vec<(usize, usize)> =
-        (0..cams.len()).filter_map(|i| camera.nearest(cams[i].t + gap_s, gap_s * 0.25).map(|j| (i, j))).collect();
+    let mut pairs: Vec<(usize, usize)> = Vec::new();
+    let mut next_t = f64::NEG_INFINITY;
+    for (i, c) in cams.iter().enumerate() {
+        if c.t >= next_t {
+            next_t = c.t + 0.1;
+            if let Some(j) = camera.nearest(c.t + gap_s, gap_s * 0.25) {
+                pairs.push((i, j));
+            }
+        }
+    }
+    let angles: Vec<f64> = pairs.iter().map(|&(i, j)| (cams[i].pose.rotation.inverse() * cams[j].pose.rotation).angle()).collect();
     let cost = |dt: f64| -> f64 {
         let mut sum = 0.0;
         let mut n = 0usize;
-        for &(i, j) in &pairs {
+        for (&(i, j), wc) in pairs.iter().zip(&angles) {
             let (Some(a), Some(b)) = (robot.pose_at(cams[i].t + dt), robot.pose_at(cams[j].t + dt)) else { continue };
-            let wr = (a.rotation.inverse() * b.rotation).angle();
-            let wc = (cams[i].pose.rotation.inverse() * cams[j].pose.rotation).angle();
-            sum += (wr - wc).powi(2);
+            sum += ((a.rotation.inverse() * b.rotation).angle() - wc).powi(2);
             n += 1;
         }
         if n == 0 {
@@ -95,16 +103,20 @@ pub fn estimate_time_offset(robot: &Trajectory, camera: &Trajectory, max_s: f64,
             sum / n as f64
         }
     };
-    let steps = (max_s / step_s).ceil() as i64;
-    let grid: Vec<(f64, f64)> = (-steps..=steps).map(|k| k as f64 * step_s).map(|dt| (dt, cost(dt))).collect();
-    let Some(best) = (0..grid.len()).min_by(|&a, &b| grid[a].1.total_cmp(&grid[b].1)) else { return 0.0 };
-    if best == 0 || best + 1 == grid.len() || !grid[best].1.is_finite() {
-        return grid[best].0;
-    }
-    let (c0, c1, c2) = (grid[best - 1].1, grid[best].1, grid[best + 1].1);
+    let search = |center: f64, half: f64, step: f64| -> (f64, f64, [f64; 3]) {
+        let steps = (half / step).ceil() as i64;
+        let grid: Vec<(f64, f64)> = (-steps..=steps).map(|k| center + k as f64 * step).map(|dt| (dt, cost(dt))).collect();
+        let best = (0..grid.len()).min_by(|&a, &b| grid[a].1.total_cmp(&grid[b].1)).unwrap_or(0);
+        let around = [best.saturating_sub(1), best, (best + 1).min(grid.len() - 1)].map(|k| grid[k].1);
+        (grid[best].0, step, around)
+    };
+    let (coarse, _, _) = search(0.0, max_s, step_s);
+    let (best, step, [c0, c1, c2]) = search(coarse, step_s, step_s * 0.1);
     let denom = c0 - 2.0 * c1 + c2;
-    let shift = if denom > 0.0 { 0.5 * (c0 - c2) / denom } else { 0.0 };
-    grid[best].0 + shift.clamp(-1.0, 1.0) * step_s
+    if !(denom > 0.0 && c1.is_finite()) {
+        return best;
+    }
+    best + (0.5 * (c0 - c2) / denom).clamp(-1.0, 1.0) * step
 }
 
 #[cfg(test)]
@@ -144,7 +156,7 @@ mod tests {
         for offset in [-0.12, 0.02, 0.3] {
             let d = synthesize(&SynthConfig { duration_s: 60.0, time_offset_s: offset, path: DrivePath::FigureEight, ..SynthConfig::default() });
             let cam = crate::optical::optical_to_body(&d.camera_optical);
-            let est = estimate_time_offset(&d.robot, &cam, 0.5, 0.01, 0.5);
+            let est = estimate_time_offset(&d.robot, &cam, 0.5, 0.02, 0.5);
             assert!((est - offset).abs() < 0.004, "offset {offset}: estimated {est}");
         }
     }

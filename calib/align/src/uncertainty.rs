@@ -2,6 +2,7 @@
 //! covariance and from a bootstrap over drive segments (which also sees the correlation
 //! between neighbouring poses that the covariance ignores).
 
+use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -24,34 +25,47 @@ pub fn covariance_std(r: &RefineResult) -> [f64; 7] {
     std::array::from_fn(|i| r.covariance[i][i].max(0.0).sqrt())
 }
 
-/// Cuts the drive into `cfg.segments` time segments, re-solves on resampled segment sets
-/// (with the solution's weights, starting from it) and returns each parameter's spread.
+/// Cuts the drive into `cfg.segments` time segments and resamples them with replacement.
+/// Each resample is solved by one Gauss–Newton step from the solution (a linearised
+/// bootstrap: the residuals and Jacobian are computed once, per-segment normal equations
+/// summed per resample), and each parameter's spread over the resamples is returned.
 pub fn bootstrap_segments(data: &RefineData, solution: &RefineResult, cfg: &UncertaintyConfig) -> Result<[f64; 7], AlignError> {
     let k = cfg.segments.max(2);
     let pair_t: Vec<f64> = data.pairs.iter().map(|&(i, _)| data.time_of(i)).collect();
     let times = pair_t.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| (a.min(t), b.max(t)));
     let span = (times.1 - times.0).max(1e-9);
-    let mut segments: Vec<Vec<usize>> = vec![Vec::new(); k];
+    let (r, j) = data.linearize(solution.params, &solution.weights)?;
+    let n = j.ncols();
+    let mut normal: Vec<(DMatrix<f64>, DVector<f64>)> = vec![(DMatrix::zeros(n, n), DVector::zeros(n)); k];
     for (p, &t) in pair_t.iter().enumerate() {
-        segments[(((t - times.0) / span * k as f64) as usize).min(k - 1)].push(p);
+        let s = (((t - times.0) / span * k as f64) as usize).min(k - 1);
+        let jp = j.rows(6 * p, 6);
+        normal[s].0 += jp.transpose() * jp;
+        normal[s].1 += jp.transpose() * r.rows(6 * p, 6);
     }
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-    let mut runs: Vec<[f64; 7]> = Vec::with_capacity(cfg.bootstrap);
+    let mut runs: Vec<DVector<f64>> = Vec::with_capacity(cfg.bootstrap);
     for _ in 0..cfg.bootstrap {
-        let sel: Vec<usize> = (0..k).flat_map(|_| segments[rng.gen_range(0..k)].iter().copied()).collect();
-        let w: Vec<[f64; 2]> = sel.iter().map(|&p| solution.weights[p]).collect();
-        if let Ok(p) = data.solve(solution.params, &sel, &w, 20) {
-            runs.push(p);
+        let (mut h, mut g) = (DMatrix::zeros(n, n), DVector::zeros(n));
+        for _ in 0..k {
+            let s = rng.gen_range(0..k);
+            h += &normal[s].0;
+            g += &normal[s].1;
+        }
+        if let Some(step) = h.cholesky().map(|c| -c.solve(&g)) {
+            runs.push(step);
         }
     }
     if runs.len() < 2 {
-        return Err(AlignError::Degenerate { what: "bootstrap", reason: "too few resamples could be solved".into() });
+        return Err(AlignError::Degenerate { what: "bootstrap", reason: "too few resamples determine the parameters".into() });
     }
-    let n = runs.len() as f64;
-    Ok(std::array::from_fn(|i| {
-        let m = runs.iter().map(|r| r[i]).sum::<f64>() / n;
-        (runs.iter().map(|r| (r[i] - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-    }))
+    let m = runs.len() as f64;
+    let mut out = [0.0; 7];
+    for (col, &i) in data.free_indices().iter().enumerate() {
+        let mean = runs.iter().map(|d| d[col]).sum::<f64>() / m;
+        out[i] = (runs.iter().map(|d| (d[col] - mean).powi(2)).sum::<f64>() / (m - 1.0)).sqrt();
+    }
+    Ok(out)
 }
 
 /// Both estimates combined: the larger spread of each parameter is reported.
