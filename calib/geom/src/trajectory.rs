@@ -19,7 +19,7 @@ impl Trajectory {
     /// A trajectory from poses whose stamps strictly increase.
     pub fn new(poses: Vec<StampedPose>) -> Result<Self, GeomError> {
         for (i, w) in poses.windows(2).enumerate() {
-            if !(w[1].t > w[0].t) {
+            if w[1].t <= w[0].t || w[1].t.is_nan() {
                 return Err(GeomError::Unordered { index: i + 1, prev: w[0].t, next: w[1].t });
             }
         }

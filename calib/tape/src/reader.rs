@@ -1,0 +1,337 @@
+//! Reading a tape: through its index when the summary is there, by scanning its records when not.
+
+use crate::{cdr, msg::RosMessage, recover, TapeError};
+use mcap::sans_io::indexed_reader::{IndexedReadEvent, IndexedReader, IndexedReaderOptions};
+use mcap::{Channel, Summary};
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// The largest chunk the reader accepts (compressed or not), so a damaged length cannot make it
+/// allocate without bound.
+const MAX_RECORD: usize = 1 << 30;
+
+enum Bytes {
+    Map(memmap2::Mmap),
+    Owned(Vec<u8>),
+}
+
+impl std::ops::Deref for Bytes {
+    type Target = [u8];
+    fn deref(&self) -> &[u8] {
+        match self {
+            Bytes::Map(m) => m,
+            Bytes::Owned(v) => v,
+        }
+    }
+}
+
+/// One topic of a tape.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TopicInfo {
+    /// The topic name.
+    pub topic: String,
+    /// Its message type, e.g. `sensor_msgs/msg/Image`.
+    pub type_name: String,
+    /// The message encoding (`cdr` for ROS 2).
+    pub message_encoding: String,
+    /// Number of messages.
+    pub count: u64,
+    /// The channel metadata (e.g. `offered_qos_profiles`).
+    pub metadata: BTreeMap<String, String>,
+}
+
+/// A message read from a tape, still encoded.
+#[derive(Debug, Clone)]
+pub struct RawMessage {
+    /// Its topic.
+    pub topic: String,
+    /// Its type name.
+    pub type_name: String,
+    /// Time of receipt (ns).
+    pub log_time: u64,
+    /// Publish time (ns).
+    pub publish_time: u64,
+    /// The encoded bytes (CDR with its encapsulation header).
+    pub data: Vec<u8>,
+    path: Arc<PathBuf>,
+}
+
+impl RawMessage {
+    /// Decodes the message as `M`, checking that the topic's type is `M`'s.
+    pub fn decode<M: RosMessage>(&self) -> Result<M, TapeError> {
+        if !same_type(&self.type_name, M::TYPE) {
+            return Err(TapeError::WrongType {
+                path: self.path.to_path_buf(),
+                topic: self.topic.clone(),
+                expected: M::TYPE.into(),
+                found: self.type_name.clone(),
+            });
+        }
+        cdr::decode(&self.data).map_err(|reason| TapeError::Decode {
+            path: self.path.to_path_buf(),
+            topic: self.topic.clone(),
+            type_name: self.type_name.clone(),
+            log_time: self.log_time,
+            reason,
+        })
+    }
+}
+
+/// ROS 1-style names (`pkg/Name`) and ROS 2 names (`pkg/msg/Name`) denote the same type.
+fn same_type(a: &str, b: &str) -> bool {
+    a.replacen("/msg/", "/", 1) == b.replacen("/msg/", "/", 1)
+}
+
+/// An open tape.
+pub struct Tape {
+    path: Arc<PathBuf>,
+    bytes: Bytes,
+    summary: Summary,
+    counts: BTreeMap<u16, u64>,
+    metadata: Vec<(String, BTreeMap<String, String>)>,
+    profile: String,
+    truncated: Option<(u64, String)>,
+}
+
+impl Tape {
+    /// Opens a tape file (memory-mapped).
+    pub fn open(path: &Path) -> Result<Tape, TapeError> {
+        let io = |source| TapeError::Io { path: path.into(), source };
+        let file = std::fs::File::open(path).map_err(io)?;
+        // SAFETY: the map is read-only; a tape being appended to only grows past what was mapped.
+        let map = unsafe { memmap2::Mmap::map(&file) }.map_err(io)?;
+        Self::load(path, Bytes::Map(map))
+    }
+
+    /// A tape from bytes in memory; `name` stands for the file in errors.
+    pub fn from_bytes(name: &Path, bytes: Vec<u8>) -> Result<Tape, TapeError> {
+        Self::load(name, Bytes::Owned(bytes))
+    }
+
+    fn load(path: &Path, bytes: Bytes) -> Result<Tape, TapeError> {
+        let corrupt = |offset: u64, record: &str, reason: String| TapeError::Corrupt {
+            path: path.into(),
+            offset,
+            record: record.into(),
+            reason,
+        };
+        if !bytes.starts_with(mcap::MAGIC) {
+            let head: Vec<u8> = bytes.iter().take(8).copied().collect();
+            return Err(corrupt(0, "magic", format!("not an MCAP file (starts with {head:02x?})")));
+        }
+        let profile = match read_profile(&bytes) {
+            Ok(p) => p,
+            Err(Cut(reason)) => return Ok(Self::empty(path, bytes, reason)),
+            Err(Bad(reason)) => return Err(corrupt(8, "header", reason)),
+        };
+        let summary = Summary::read(&bytes).ok().flatten().filter(|s| !s.chunk_indexes.is_empty());
+        let tape = match summary {
+            Some(summary) => {
+                let counts = summary.stats.as_ref().map(|s| s.channel_message_counts.clone()).unwrap_or_default();
+                let mut metadata = Vec::new();
+                for idx in &summary.metadata_indexes {
+                    let m = mcap::read::metadata(&bytes, idx).map_err(|e| corrupt(idx.offset, "metadata", e.to_string()))?;
+                    metadata.push((m.name, m.metadata));
+                }
+                Tape { path: Arc::new(path.into()), bytes, summary, counts, metadata, profile, truncated: None }
+            }
+            None => {
+                let s = recover::scan(&bytes).map_err(|(o, k, r)| corrupt(o, &k, r))?;
+                let summary = Summary {
+                    channels: s.channels,
+                    schemas: s.schemas,
+                    chunk_indexes: s.chunk_indexes,
+                    ..Summary::default()
+                };
+                let truncated = s.truncated;
+                Tape { path: Arc::new(path.into()), bytes, summary, counts: s.counts, metadata: s.metadata, profile, truncated }
+            }
+        };
+        Ok(tape)
+    }
+
+    /// A tape cut inside its header record: no messages, marked truncated at byte 8.
+    fn empty(path: &Path, bytes: Bytes, reason: String) -> Tape {
+        Tape {
+            path: Arc::new(path.into()),
+            bytes,
+            summary: Summary::default(),
+            counts: BTreeMap::new(),
+            metadata: Vec::new(),
+            profile: String::new(),
+            truncated: Some((mcap::MAGIC.len() as u64, reason)),
+        }
+    }
+
+    /// The file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The MCAP header's profile (`ros2` for tapes and ROS 2 bags).
+    pub fn profile(&self) -> &str {
+        &self.profile
+    }
+
+    /// `Some((offset, reason))` when the tape had no usable summary and its data stops early
+    /// (a cut tape): every message of every complete chunk before `offset` is still read.
+    pub fn truncated(&self) -> Option<&(u64, String)> {
+        self.truncated.as_ref()
+    }
+
+    /// True when the tape was read through its summary's index.
+    pub fn indexed(&self) -> bool {
+        self.summary.stats.is_some() || self.truncated.is_none() && !self.summary.metadata_indexes.is_empty()
+    }
+
+    /// The topics, sorted by name.
+    pub fn topics(&self) -> Vec<TopicInfo> {
+        let mut v: Vec<TopicInfo> = self
+            .summary
+            .channels
+            .values()
+            .map(|c| TopicInfo {
+                topic: c.topic.clone(),
+                type_name: c.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default(),
+                message_encoding: c.message_encoding.clone(),
+                count: self.counts.get(&c.id).copied().unwrap_or(0),
+                metadata: c.metadata.clone(),
+            })
+            .collect();
+        v.sort_by(|a, b| a.topic.cmp(&b.topic));
+        v
+    }
+
+    /// The type name of a topic, if the tape has it.
+    pub fn topic_type(&self, topic: &str) -> Option<String> {
+        self.summary.channels.values().find(|c| c.topic == topic).and_then(|c| c.schema.as_ref().map(|s| s.name.clone()))
+    }
+
+    /// The first metadata record with this name.
+    pub fn metadata(&self, name: &str) -> Option<&BTreeMap<String, String>> {
+        self.metadata.iter().find(|(n, _)| n == name).map(|(_, m)| m)
+    }
+
+    /// All metadata records, in file order.
+    pub fn all_metadata(&self) -> &[(String, BTreeMap<String, String>)] {
+        &self.metadata
+    }
+
+    /// The messages on `topics` (all topics when empty), in log-time order.
+    pub fn messages(&self, topics: &[&str]) -> Result<Messages<'_>, TapeError> {
+        let wanted: BTreeSet<String> = topics.iter().map(|t| t.to_string()).collect();
+        let present = self.summary.channels.values().any(|c| wanted.contains(&c.topic));
+        let mut options = IndexedReaderOptions::new().with_record_length_limit(MAX_RECORD);
+        if !wanted.is_empty() {
+            options = options.include_topics(wanted);
+        }
+        let reader = if topics.is_empty() || present {
+            Some(IndexedReader::new_with_options(&self.summary, options).map_err(|e| TapeError::Corrupt {
+                path: self.path.to_path_buf(),
+                offset: 0,
+                record: "chunk index".into(),
+                reason: e.to_string(),
+            })?)
+        } else {
+            None
+        };
+        Ok(Messages { tape: self, reader, chunk_at: 0 })
+    }
+
+    /// Every message of one topic, decoded, with its log time (ns).
+    pub fn read<M: RosMessage>(&self, topic: &str) -> Result<Vec<(u64, M)>, TapeError> {
+        self.messages(&[topic])?.map(|m| m.and_then(|m| Ok((m.log_time, m.decode::<M>()?)))).collect()
+    }
+
+    fn channel(&self, id: u16) -> Option<&Arc<Channel<'static>>> {
+        self.summary.channels.get(&id)
+    }
+}
+
+/// Why the header record could not be read: the file ends in it, or it is damaged.
+enum HeaderError {
+    Cut(String),
+    Bad(String),
+}
+use HeaderError::{Bad, Cut};
+
+fn read_profile(bytes: &[u8]) -> Result<String, HeaderError> {
+    let frame = bytes.get(8..17).ok_or_else(|| Cut("the file ends inside the header record".into()))?;
+    if frame[0] != mcap::records::op::HEADER {
+        return Err(Bad(format!("the first record has opcode 0x{:02x}, not a header", frame[0])));
+    }
+    let len = u64::from_le_bytes(frame[1..9].try_into().expect("8 bytes"));
+    let body = usize::try_from(len)
+        .ok()
+        .and_then(|l| bytes.get(17..17usize.checked_add(l)?))
+        .ok_or_else(|| Cut(format!("the header record is cut ({len} bytes declared)")))?;
+    match mcap::parse_record(frame[0], body).map_err(|e| Bad(e.to_string()))? {
+        mcap::records::Record::Header(h) => Ok(h.profile),
+        _ => Err(Bad("the first record is not a header".into())),
+    }
+}
+
+/// Iterator over a tape's messages in log-time order.
+pub struct Messages<'a> {
+    tape: &'a Tape,
+    reader: Option<IndexedReader>,
+    chunk_at: u64,
+}
+
+impl Messages<'_> {
+    fn corrupt(&self, reason: String) -> TapeError {
+        TapeError::Corrupt { path: self.tape.path.to_path_buf(), offset: self.chunk_at, record: "chunk".into(), reason }
+    }
+}
+
+impl Iterator for Messages<'_> {
+    type Item = Result<RawMessage, TapeError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        loop {
+            let event = match self.reader.as_mut()?.next_event()? {
+                Ok(e) => e,
+                Err(e) => {
+                    let err = self.corrupt(e.to_string());
+                    self.reader = None;
+                    return Some(Err(err));
+                }
+            };
+            match event {
+                IndexedReadEvent::ReadChunkRequest { offset, length } => {
+                    self.chunk_at = offset;
+                    let bytes = &self.tape.bytes;
+                    let data = usize::try_from(offset)
+                        .ok()
+                        .and_then(|o| Some((o, o.checked_add(length)?)))
+                        .and_then(|(o, e)| bytes.get(o..e));
+                    let result = match data {
+                        Some(d) => self.reader.as_mut()?.insert_chunk_record_data(offset, d).map_err(|e| e.to_string()),
+                        None => Err("the chunk extends past the end of the file".into()),
+                    };
+                    if let Err(reason) = result {
+                        self.reader = None;
+                        return Some(Err(self.corrupt(reason)));
+                    }
+                }
+                IndexedReadEvent::Message { header, data } => {
+                    let data = data.to_vec();
+                    let Some(channel) = self.tape.channel(header.channel_id) else {
+                        let reason = format!("message on unknown channel {}", header.channel_id);
+                        self.reader = None;
+                        return Some(Err(self.corrupt(reason)));
+                    };
+                    return Some(Ok(RawMessage {
+                        topic: channel.topic.clone(),
+                        type_name: channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default(),
+                        log_time: header.log_time,
+                        publish_time: header.publish_time,
+                        data,
+                        path: self.tape.path.clone(),
+                    }));
+                }
+            }
+        }
+    }
+}

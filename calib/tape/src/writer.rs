@@ -1,0 +1,146 @@
+//! Writing a tape: chunked, indexed MCAP with the ROS 2 profile, lz4 by default.
+
+use crate::{cdr, info::TapeInfo, msg::schema_text, msg::RosMessage, qos, TapeError};
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, HashMap};
+use std::fs::File;
+use std::io::{BufWriter, Seek, Write};
+use std::path::{Path, PathBuf};
+
+/// Chunk compression.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Compression {
+    /// lz4 frames: fast, the default.
+    #[default]
+    Lz4,
+    /// zstd: smaller, slower.
+    Zstd,
+    /// No compression.
+    None,
+}
+
+/// How a tape is written.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TapeOptions {
+    /// Chunk compression (default lz4).
+    pub compression: Compression,
+    /// Target uncompressed chunk size in bytes (default 4 MiB). A power cut loses at most the
+    /// chunk being written.
+    pub chunk_size: u64,
+}
+
+impl Default for TapeOptions {
+    fn default() -> Self {
+        Self { compression: Compression::Lz4, chunk_size: 4 << 20 }
+    }
+}
+
+/// Writes messages to a tape. Channels and schemas are added on first use of a topic.
+pub struct TapeWriter<W: Write + Seek = BufWriter<File>> {
+    path: PathBuf,
+    mcap: mcap::Writer<W>,
+    channels: HashMap<String, (u16, &'static str, u32)>,
+    schemas: HashMap<&'static str, u16>,
+}
+
+impl TapeWriter<BufWriter<File>> {
+    /// Creates (or truncates) the tape file at `path`.
+    pub fn create(path: &Path, options: TapeOptions) -> Result<Self, TapeError> {
+        let file = File::create(path).map_err(|source| TapeError::Io { path: path.into(), source })?;
+        Self::new(BufWriter::with_capacity(1 << 20, file), path, options)
+    }
+}
+
+impl<W: Write + Seek> TapeWriter<W> {
+    /// A tape writer on any seekable sink; `path` names it in errors.
+    pub fn new(sink: W, path: &Path, options: TapeOptions) -> Result<Self, TapeError> {
+        let compression = match options.compression {
+            Compression::Lz4 => Some(mcap::Compression::Lz4),
+            Compression::Zstd => Some(mcap::Compression::Zstd),
+            Compression::None => None,
+        };
+        let mcap = mcap::WriteOptions::new()
+            .profile("ros2")
+            .library(crate::info::software_version())
+            .compression(compression)
+            .chunk_size(Some(options.chunk_size))
+            .create(sink)
+            .map_err(|source| TapeError::Write { path: path.into(), source })?;
+        Ok(Self { path: path.into(), mcap, channels: HashMap::new(), schemas: HashMap::new() })
+    }
+
+    fn werr(&self) -> impl Fn(mcap::McapError) -> TapeError + '_ {
+        move |source| TapeError::Write { path: self.path.clone(), source }
+    }
+
+    /// Writes the `calibd.tape` metadata record. Call it first, so a cut tape still has it.
+    pub fn write_info(&mut self, info: &TapeInfo) -> Result<(), TapeError> {
+        self.write_metadata(crate::info::TAPE_METADATA, &info.to_metadata())
+    }
+
+    /// Writes a named metadata record.
+    pub fn write_metadata(&mut self, name: &str, entries: &BTreeMap<String, String>) -> Result<(), TapeError> {
+        let meta = mcap::records::Metadata { name: name.to_string(), metadata: entries.clone() };
+        self.mcap.write_metadata(&meta).map_err(self.werr())
+    }
+
+    fn channel_for<M: RosMessage>(&mut self, topic: &str) -> Result<(u16, u32), TapeError> {
+        if let Some((id, ty, seq)) = self.channels.get_mut(topic) {
+            if *ty != M::TYPE {
+                return Err(TapeError::Encode {
+                    topic: topic.into(),
+                    type_name: M::TYPE.into(),
+                    reason: format!("the topic already holds {ty}"),
+                });
+            }
+            *seq += 1;
+            return Ok((*id, *seq));
+        }
+        let schema = match self.schemas.get(M::TYPE) {
+            Some(&id) => id,
+            None => {
+                let id = self
+                    .mcap
+                    .add_schema(M::TYPE, "ros2msg", schema_text(M::TYPE).as_bytes())
+                    .map_err(self.werr())?;
+                self.schemas.insert(M::TYPE, id);
+                id
+            }
+        };
+        let meta = BTreeMap::from([("offered_qos_profiles".to_string(), qos::offered_qos_profiles(topic, M::TYPE))]);
+        let id = self.mcap.add_channel(schema, topic, "cdr", &meta).map_err(self.werr())?;
+        self.channels.insert(topic.to_string(), (id, M::TYPE, 0));
+        Ok((id, 0))
+    }
+
+    /// Writes one message. `log_time_ns` is the time of receipt; the header stamp is capture time.
+    pub fn write<M: RosMessage>(&mut self, topic: &str, log_time_ns: u64, msg: &M) -> Result<(), TapeError> {
+        let data = cdr::encode(msg).map_err(|reason| TapeError::Encode {
+            topic: topic.into(),
+            type_name: M::TYPE.into(),
+            reason,
+        })?;
+        self.write_raw::<M>(topic, log_time_ns, &data)
+    }
+
+    /// Writes an already CDR-encoded message of type `M`.
+    pub fn write_raw<M: RosMessage>(&mut self, topic: &str, log_time_ns: u64, cdr: &[u8]) -> Result<(), TapeError> {
+        let (channel_id, sequence) = self.channel_for::<M>(topic)?;
+        let header = mcap::records::MessageHeader { channel_id, sequence, log_time: log_time_ns, publish_time: log_time_ns };
+        self.mcap.write_to_known_channel(&header, cdr).map_err(self.werr())
+    }
+
+    /// Flushes the chunk being written to the file, so it survives a power cut.
+    pub fn flush(&mut self) -> Result<(), TapeError> {
+        self.mcap.flush().map_err(self.werr())
+    }
+
+    /// Writes the summary and footer and closes the tape.
+    pub fn finish(mut self) -> Result<(), TapeError> {
+        self.mcap.finish().map_err(self.werr())?;
+        let mut inner = self.mcap.into_inner();
+        inner.flush().map_err(|source| TapeError::Io { path: self.path.clone(), source })
+    }
+}
