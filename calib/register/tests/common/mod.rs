@@ -147,3 +147,4 @@ pub fn render_color_truth(model: &DepthColorModel, scene: &Scene) -> (Vec<f64>, 
     }
     (out, seen)
 }
+pub mod ocv;
