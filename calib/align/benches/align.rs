@@ -8,7 +8,10 @@ use calib_align::{align, AlignConfig, CameraMount};
 use calib_geom::{pose_from_xyz_rpy, Pose3};
 
 fn errors(p: &Pose3, truth: &Pose3) -> (f64, f64) {
-    ((p.translation.vector - truth.translation.vector).norm() * 1e3, p.rotation.angle_to(&truth.rotation).to_degrees())
+    (
+        (p.translation.vector - truth.translation.vector).norm() * 1e3,
+        p.rotation.angle_to(&truth.rotation).to_degrees(),
+    )
 }
 
 fn thesis_pose(m: &CameraMount) -> Pose3 {
@@ -42,7 +45,10 @@ fn main() {
                     ..SynthConfig::default()
                 };
                 let d = synthesize(&cfg);
-                let acfg = AlignConfig { height_m: d.mount.translation.z, ..AlignConfig::default() };
+                let acfg = AlignConfig {
+                    height_m: d.mount.translation.z,
+                    ..AlignConfig::default()
+                };
                 let start = Instant::now();
                 let m = align(&d.robot, &d.camera_optical, None, &acfg).expect("aligns");
                 let secs = start.elapsed().as_secs_f64();

@@ -9,16 +9,25 @@ use crate::observability::{assess, drive_quality, Observability};
 use crate::plane::{level_and_project, roll_pitch_from_normal, trajectory_plane, TrajectoryPlane};
 use crate::pso::{thesis_pso, PsoResult};
 use crate::refine::{RefineData, RefineResult, DT, SCALE};
-use crate::result::{pose_numbers, CameraMount, HeightSource, Residuals, StdDev, ThesisResult, Verdict};
+use crate::result::{
+    pose_numbers, CameraMount, HeightSource, Residuals, StdDev, ThesisResult, Verdict,
+};
 use crate::uncertainty::{bootstrap_segments, combine, covariance_std, Uncertainty};
-use crate::{degenerate, floor, handeye_planar, initial_yaw, optical, refine, sync, AlignConfig, AlignError};
+use crate::{
+    degenerate, floor, handeye_planar, initial_yaw, optical, refine, sync, AlignConfig, AlignError,
+};
 
 /// Finds the camera's mount on the robot.
 ///
 /// `robot`: base_link in map (laser SLAM). `camera_optical`: the camera's optical frame
 /// relative to its first keyframe (visual SLAM). `floor_points`: optional floor points in the
 /// optical frame (back-projected depth) for height, roll and pitch.
-pub fn align(robot: &Trajectory, camera_optical: &Trajectory, floor_points: Option<&[Vector3<f64>]>, cfg: &AlignConfig) -> Result<CameraMount, AlignError> {
+pub fn align(
+    robot: &Trajectory,
+    camera_optical: &Trajectory,
+    floor_points: Option<&[Vector3<f64>]>,
+    cfg: &AlignConfig,
+) -> Result<CameraMount, AlignError> {
     cfg.validate()?;
     sync::check_finite("robot trajectory", robot)?;
     sync::check_finite("camera trajectory", camera_optical)?;
@@ -28,17 +37,32 @@ pub fn align(robot: &Trajectory, camera_optical: &Trajectory, floor_points: Opti
     let synced = sync::sync_checked(robot, &camera, 0.0, cfg.min_poses)?;
     let motion = Motion::relative_to_first(&synced.robot, &synced.camera);
     // The drive's quality first: a degenerate drive is refused, never estimated.
-    let obs = assess(&drive_quality(&motion.robot2, &synced.t, &cfg.observability), &cfg.observability);
+    let obs = assess(
+        &drive_quality(&motion.robot2, &synced.t, &cfg.observability),
+        &cfg.observability,
+    );
     if obs.degenerate.is_some() {
-        let dt = cfg.refine.estimate_time_offset.then(|| coarse_time_offset(robot, &camera, cfg));
+        let dt = cfg
+            .refine
+            .estimate_time_offset
+            .then(|| coarse_time_offset(robot, &camera, cfg));
         return Ok(refused_mount(&motion, dt, obs, cfg));
     }
     // Steps 3–6: trajectory plane, initial yaw, particle swarm, configured height.
     let thesis = thesis_path(&motion, cfg)?;
     // Past the thesis: closed-form planar hand-eye, robust refinement, floor, uncertainty.
-    let closed = cfg.closed_form.then(|| closed_form(&synced.t, &motion, &thesis.plane, cfg)).transpose()?;
-    let refined = cfg.refine.enabled.then(|| refined(robot, &camera, &thesis, closed.as_ref(), cfg)).transpose()?;
-    let floor = floor_points.map(|p| floor::floor_from_points(p, &cfg.floor)).transpose()?;
+    let closed = cfg
+        .closed_form
+        .then(|| closed_form(&synced.t, &motion, &thesis.plane, cfg))
+        .transpose()?;
+    let refined = cfg
+        .refine
+        .enabled
+        .then(|| refined(robot, &camera, &thesis, closed.as_ref(), cfg))
+        .transpose()?;
+    let floor = floor_points
+        .map(|p| floor::floor_from_points(p, &cfg.floor))
+        .transpose()?;
     Ok(report(&thesis, closed, refined, floor, obs, cfg))
 }
 
@@ -53,7 +77,11 @@ impl Motion {
     fn relative_to_first(robot: &[Pose3], camera: &[Pose3]) -> Motion {
         let rel = |v: &[Pose3]| -> Vec<Pose3> { v.iter().map(|p| v[0].inverse() * p).collect() };
         let robot = rel(robot);
-        Motion { robot2: robot.iter().map(Pose2::from_iso3).collect(), robot, camera: rel(camera) }
+        Motion {
+            robot2: robot.iter().map(Pose2::from_iso3).collect(),
+            robot,
+            camera: rel(camera),
+        }
     }
 }
 
@@ -72,18 +100,35 @@ fn thesis_path(m: &Motion, cfg: &AlignConfig) -> Result<Thesis, AlignError> {
     let initial_yaw = initial_yaw::initial_yaw(&m.robot2, &camera2)?;
     let pso = thesis_pso(&m.robot2, &camera2, initial_yaw, &cfg.pso);
     let mount = level_mount(pso.best[0], pso.best[1], pso.best[2], cfg.height_m, &plane);
-    Ok(Thesis { plane, initial_yaw, pso, mount })
+    Ok(Thesis {
+        plane,
+        initial_yaw,
+        pso,
+        mount,
+    })
 }
 
 /// The mount whose level frame sits at (x, y, z) with yaw ψ: rotation `Rz(ψ)·level`.
 fn level_mount(x: f64, y: f64, yaw: f64, z: f64, plane: &TrajectoryPlane) -> Pose3 {
-    Pose3::from_parts(Vector3::new(x, y, z).into(), UnitQuaternion::from_euler_angles(0.0, 0.0, yaw) * plane.level)
+    Pose3::from_parts(
+        Vector3::new(x, y, z).into(),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, yaw) * plane.level,
+    )
 }
 
 /// The closed-form planar hand-eye solution on the levelled camera motion.
-fn closed_form(times: &[f64], m: &Motion, plane: &TrajectoryPlane, cfg: &AlignConfig) -> Result<PlanarHandEye, AlignError> {
+fn closed_form(
+    times: &[f64],
+    m: &Motion,
+    plane: &TrajectoryPlane,
+    cfg: &AlignConfig,
+) -> Result<PlanarHandEye, AlignError> {
     let camera2 = level_and_project(&m.camera, &plane.level);
-    handeye_planar::solve(&m.robot2, &camera2, &motion_pairs(times, &cfg.refine.pair_gaps_s))
+    handeye_planar::solve(
+        &m.robot2,
+        &camera2,
+        &motion_pairs(times, &cfg.refine.pair_gaps_s),
+    )
 }
 
 /// The refinement's result with its uncertainty.
@@ -98,24 +143,61 @@ fn coarse_time_offset(robot: &Trajectory, camera: &Trajectory, cfg: &AlignConfig
 }
 
 /// Robust refinement from the closed form (or the swarm), with the bootstrap.
-fn refined(robot: &Trajectory, camera: &Trajectory, thesis: &Thesis, closed: Option<&PlanarHandEye>, cfg: &AlignConfig) -> Result<Refined, AlignError> {
+fn refined(
+    robot: &Trajectory,
+    camera: &Trajectory,
+    thesis: &Thesis,
+    closed: Option<&PlanarHandEye>,
+    cfg: &AlignConfig,
+) -> Result<Refined, AlignError> {
     let (x, y, yaw, scale) = match closed {
-        Some(c) => (c.x, c.y, c.yaw, if cfg.refine.estimate_scale { c.scale } else { 1.0 }),
-        None => (thesis.pso.best[0], thesis.pso.best[1], thesis.pso.best[2], 1.0),
+        Some(c) => (
+            c.x,
+            c.y,
+            c.yaw,
+            if cfg.refine.estimate_scale {
+                c.scale
+            } else {
+                1.0
+            },
+        ),
+        None => (
+            thesis.pso.best[0],
+            thesis.pso.best[1],
+            thesis.pso.best[2],
+            1.0,
+        ),
     };
-    let [roll, pitch, yaw] = calib_geom::rpy_of(&level_mount(x, y, yaw, cfg.height_m, &thesis.plane));
-    let dt = if cfg.refine.estimate_time_offset { coarse_time_offset(robot, camera, cfg) } else { 0.0 };
+    let [roll, pitch, yaw] =
+        calib_geom::rpy_of(&level_mount(x, y, yaw, cfg.height_m, &thesis.plane));
+    let dt = if cfg.refine.estimate_time_offset {
+        coarse_time_offset(robot, camera, cfg)
+    } else {
+        0.0
+    };
     let times: Vec<f64> = camera.poses().iter().map(|p| p.t).collect();
     let poses: Vec<Pose3> = camera.poses().iter().map(|p| p.pose).collect();
     let data = RefineData::new(robot, &times, &poses, cfg.height_m, &cfg.refine)?;
     let result = refine::refine(&data, [x, y, yaw, roll, pitch, dt, scale], &cfg.refine)?;
-    let boot = (cfg.uncertainty.bootstrap > 0).then(|| bootstrap_segments(&data, &result, &cfg.uncertainty).ok()).flatten();
+    let boot = (cfg.uncertainty.bootstrap > 0)
+        .then(|| bootstrap_segments(&data, &result, &cfg.uncertainty).ok())
+        .flatten();
     let uncertainty = combine(covariance_std(&result), boot);
-    Ok(Refined { result, uncertainty })
+    Ok(Refined {
+        result,
+        uncertainty,
+    })
 }
 
 /// Assembles the reported mount, fusing the floor and judging the result.
-fn report(thesis: &Thesis, closed: Option<PlanarHandEye>, refined: Option<Refined>, floor: Option<FloorEstimate>, obs: Observability, cfg: &AlignConfig) -> CameraMount {
+fn report(
+    thesis: &Thesis,
+    closed: Option<PlanarHandEye>,
+    refined: Option<Refined>,
+    floor: Option<FloorEstimate>,
+    obs: Observability,
+    cfg: &AlignConfig,
+) -> CameraMount {
     let mut weak = obs.weak.clone();
     let (xyz, rpy, quat) = pose_numbers(&thesis.mount);
     let thesis_result = ThesisResult {
@@ -128,24 +210,45 @@ fn report(thesis: &Thesis, closed: Option<PlanarHandEye>, refined: Option<Refine
     };
     let rpy_rad = calib_geom::rpy_of(&thesis.mount);
     let (mut p, std, residuals) = match &refined {
-        Some(r) => (r.result.params, r.uncertainty.std.map(Some), Some(residuals_of(&r.result))),
-        None => ([xyz[0], xyz[1], rpy_rad[2], rpy_rad[0], rpy_rad[1], 0.0, 1.0], [None; 7], None),
+        Some(r) => (
+            r.result.params,
+            r.uncertainty.std.map(Some),
+            Some(residuals_of(&r.result)),
+        ),
+        None => (
+            [xyz[0], xyz[1], rpy_rad[2], rpy_rad[0], rpy_rad[1], 0.0, 1.0],
+            [None; 7],
+            None,
+        ),
     };
     let mut std = std;
     if let Some(f) = &floor {
         for (i, fe) in [(3, f.roll), (4, f.pitch)] {
-            let e = fuse(Estimate { value: p[i], std: std[i].unwrap_or(f64::INFINITY) }, fe);
+            let e = fuse(
+                Estimate {
+                    value: p[i],
+                    std: std[i].unwrap_or(f64::INFINITY),
+                },
+                fe,
+            );
             (p[i], std[i]) = (e.value, Some(e.std));
         }
     }
     let (z, z_std, height_source) = match &floor {
-        Some(f) => (f.height_m.value - cfg.base_height_m, Some(f.height_m.std), HeightSource::Floor),
+        Some(f) => (
+            f.height_m.value - cfg.base_height_m,
+            Some(f.height_m.std),
+            HeightSource::Floor,
+        ),
         None => (cfg.height_m, None, HeightSource::Config),
     };
     if let (Some(c), Some(r)) = (&closed, &refined) {
         let d = (c.x - r.result.params[0]).hypot(c.y - r.result.params[1]);
         if d > 0.1 {
-            weak.push(format!("the closed form and the refinement disagree by {:.0} mm", d * 1000.0));
+            weak.push(format!(
+                "the closed form and the refinement disagree by {:.0} mm",
+                d * 1000.0
+            ));
         }
     }
     if let Some(r) = &residuals {
@@ -162,13 +265,25 @@ fn report(thesis: &Thesis, closed: Option<PlanarHandEye>, refined: Option<Refine
     let scale_known = refined.as_ref().is_some_and(|r| r.result.free[SCALE]);
     let scale_flagged = scale_known && (p[SCALE] - 1.0).abs() > cfg.refine.scale_flag_tolerance;
     if scale_flagged {
-        weak.push(format!("camera trajectory scale {:.3} is far from 1", p[SCALE]));
+        weak.push(format!(
+            "camera trajectory scale {:.3} is far from 1",
+            p[SCALE]
+        ));
     }
     let o = &cfg.observability;
-    if std[0].zip(std[1]).is_some_and(|(a, b)| a.max(b) > o.max_std_xy_m) {
-        weak.push(format!("x/y spread above {:.0} mm", o.max_std_xy_m * 1000.0));
+    if std[0]
+        .zip(std[1])
+        .is_some_and(|(a, b)| a.max(b) > o.max_std_xy_m)
+    {
+        weak.push(format!(
+            "x/y spread above {:.0} mm",
+            o.max_std_xy_m * 1000.0
+        ));
     }
-    if [2, 3, 4].iter().any(|&i| std[i].is_some_and(|s| s.to_degrees() > o.max_std_rot_deg)) {
+    if [2, 3, 4]
+        .iter()
+        .any(|&i| std[i].is_some_and(|s| s.to_degrees() > o.max_std_rot_deg))
+    {
         weak.push(format!("rotation spread above {:.2}°", o.max_std_rot_deg));
     }
     let known = |name: &str| !obs.refused.iter().any(|r| r.parameter == name);
@@ -176,15 +291,26 @@ fn report(thesis: &Thesis, closed: Option<PlanarHandEye>, refined: Option<Refine
         weak.push(format!("{}: {}", r.parameter, r.reason));
     }
     let keep = |name: &str, v: f64| known(name).then_some(v);
-    let rpy_deg = [keep("roll", p[3].to_degrees()), keep("pitch", p[4].to_degrees()), keep("yaw", p[2].to_degrees())];
+    let rpy_deg = [
+        keep("roll", p[3].to_degrees()),
+        keep("pitch", p[4].to_degrees()),
+        keep("yaw", p[2].to_degrees()),
+    ];
     let mount = calib_geom::pose_from_xyz_rpy([p[0], p[1], z], [p[3], p[4], p[2]]);
     let refined_ran = refined.is_some();
     CameraMount {
         xyz_m: [keep("x", p[0]), keep("y", p[1]), Some(z)],
-        quaternion_xyzw: rpy_deg.iter().all(Option::is_some).then(|| pose_numbers(&mount).2),
+        quaternion_xyzw: rpy_deg
+            .iter()
+            .all(Option::is_some)
+            .then(|| pose_numbers(&mount).2),
         rpy_deg,
         stddev: StdDev {
-            xyz_m: [std[0].filter(|_| known("x")), std[1].filter(|_| known("y")), z_std],
+            xyz_m: [
+                std[0].filter(|_| known("x")),
+                std[1].filter(|_| known("y")),
+                z_std,
+            ],
             rpy_deg: [std[3], std[4], std[2]].map(|s| s.map(f64::to_degrees)),
             time_offset_s: std[DT].filter(|_| refined.as_ref().is_some_and(|r| r.result.free[DT])),
             scale: std[SCALE].filter(|_| scale_known),
@@ -193,7 +319,11 @@ fn report(thesis: &Thesis, closed: Option<PlanarHandEye>, refined: Option<Refine
         scale: scale_known.then_some(p[SCALE]),
         scale_flagged,
         height_source,
-        verdict: if weak.is_empty() { Verdict::Ok } else { Verdict::Weak },
+        verdict: if weak.is_empty() {
+            Verdict::Ok
+        } else {
+            Verdict::Weak
+        },
         reason: weak.join("; "),
         refused: obs.refused,
         thesis: Some(thesis_result),
@@ -204,18 +334,32 @@ fn report(thesis: &Thesis, closed: Option<PlanarHandEye>, refined: Option<Refine
 }
 
 fn residuals_of(r: &RefineResult) -> Residuals {
-    Residuals { translation_m: r.rms_translation_m, rotation_deg: r.rms_rotation_deg, inlier_fraction: r.inlier_fraction }
+    Residuals {
+        translation_m: r.rms_translation_m,
+        rotation_deg: r.rms_rotation_deg,
+        inlier_fraction: r.inlier_fraction,
+    }
 }
 
 /// The answer for a degenerate drive: refused, with only what the drive still determines.
-fn refused_mount(m: &Motion, time_offset: Option<f64>, obs: Observability, cfg: &AlignConfig) -> CameraMount {
+fn refused_mount(
+    m: &Motion,
+    time_offset: Option<f64>,
+    obs: Observability,
+    cfg: &AlignConfig,
+) -> CameraMount {
     let known = |name: &str| !obs.refused.iter().any(|r| r.parameter == name);
-    let axis = degenerate::rotation_axis(&m.camera, 5f64.to_radians()).map(|n| roll_pitch_from_normal(&n));
+    let axis =
+        degenerate::rotation_axis(&m.camera, 5f64.to_radians()).map(|n| roll_pitch_from_normal(&n));
     let rp = axis.filter(|_| known("roll") && known("pitch"));
     let scale = degenerate::path_length_scale(&m.robot, &m.camera).filter(|_| known("scale"));
     CameraMount {
         xyz_m: [None, None, Some(cfg.height_m)],
-        rpy_deg: [rp.map(|r| r.0.to_degrees()), rp.map(|r| r.1.to_degrees()), None],
+        rpy_deg: [
+            rp.map(|r| r.0.to_degrees()),
+            rp.map(|r| r.1.to_degrees()),
+            None,
+        ],
         quaternion_xyzw: None,
         stddev: StdDev::default(),
         time_offset_s: time_offset.filter(|_| known("time_offset")),

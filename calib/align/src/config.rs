@@ -64,7 +64,11 @@ pub struct RansacConfig {
 
 impl Default for RansacConfig {
     fn default() -> Self {
-        Self { threshold_m: 0.03, iterations: 200, seed: 7 }
+        Self {
+            threshold_m: 0.03,
+            iterations: 200,
+            seed: 7,
+        }
     }
 }
 
@@ -171,7 +175,11 @@ pub struct FloorConfig {
 impl Default for FloorConfig {
     fn default() -> Self {
         Self {
-            ransac: RansacConfig { threshold_m: 0.02, iterations: 200, seed: 11 },
+            ransac: RansacConfig {
+                threshold_m: 0.02,
+                iterations: 200,
+                seed: 11,
+            },
             bootstrap: 20,
             min_inliers: 500,
         }
@@ -192,7 +200,11 @@ pub struct UncertaintyConfig {
 
 impl Default for UncertaintyConfig {
     fn default() -> Self {
-        Self { bootstrap: 16, segments: 10, seed: 3 }
+        Self {
+            bootstrap: 16,
+            segments: 10,
+            seed: 3,
+        }
     }
 }
 
@@ -242,39 +254,64 @@ impl Default for ObservabilityConfig {
 impl AlignConfig {
     /// Parses a TOML document; absent fields keep their defaults.
     pub fn from_toml(text: &str) -> Result<Self, AlignError> {
-        let cfg: AlignConfig = toml::from_str(text)
-            .map_err(|e| AlignError::BadConfig { field: "<toml>", reason: e.to_string() })?;
+        let cfg: AlignConfig = toml::from_str(text).map_err(|e| AlignError::BadConfig {
+            field: "<toml>",
+            reason: e.to_string(),
+        })?;
         cfg.validate()?;
         Ok(cfg)
     }
 
     /// Checks the ranges of the fields, naming the first bad one.
     pub fn validate(&self) -> Result<(), AlignError> {
-        let bad = |field, reason: &str| Err(AlignError::BadConfig { field, reason: reason.into() });
+        let bad = |field, reason: &str| {
+            Err(AlignError::BadConfig {
+                field,
+                reason: reason.into(),
+            })
+        };
         if self.pso.swarm_size < 2 || self.pso.iterations == 0 {
-            return bad("pso.swarm_size", "need at least 2 particles and 1 iteration");
+            return bad(
+                "pso.swarm_size",
+                "need at least 2 particles and 1 iteration",
+            );
         }
-        if !(self.plane.threshold_m > 0.0) || self.plane.iterations == 0 {
-            return bad("plane.threshold_m", "must be positive with at least one iteration");
+        if !positive(self.plane.threshold_m) || self.plane.iterations == 0 {
+            return bad(
+                "plane.threshold_m",
+                "must be positive with at least one iteration",
+            );
         }
-        if !(self.floor.ransac.threshold_m > 0.0) || self.floor.ransac.iterations == 0 {
-            return bad("floor.ransac.threshold_m", "must be positive with at least one iteration");
+        if !positive(self.floor.ransac.threshold_m) || self.floor.ransac.iterations == 0 {
+            return bad(
+                "floor.ransac.threshold_m",
+                "must be positive with at least one iteration",
+            );
         }
-        if self.refine.pair_gaps_s.is_empty() || self.refine.pair_gaps_s.iter().any(|g| !(*g > 0.0)) {
+        if self.refine.pair_gaps_s.is_empty() || self.refine.pair_gaps_s.iter().any(|g| !positive(*g))
+        {
             return bad("refine.pair_gaps_s", "needs at least one positive gap");
         }
-        if !(self.refine.sigma_translation_m > 0.0 && self.refine.sigma_rotation_deg > 0.0) {
+        if !positive(self.refine.sigma_translation_m) || !positive(self.refine.sigma_rotation_deg) {
             return bad("refine.sigma_translation_m", "sigmas must be positive");
         }
-        if !(self.refine.max_rate_hz > 0.0) || !(self.refine.huber_k > 0.0) {
+        if !positive(self.refine.max_rate_hz) || !positive(self.refine.huber_k) {
             return bad("refine.max_rate_hz", "rate and huber_k must be positive");
         }
         if self.uncertainty.bootstrap > 0 && self.uncertainty.segments < 2 {
-            return bad("uncertainty.segments", "the bootstrap needs at least 2 segments");
+            return bad(
+                "uncertainty.segments",
+                "the bootstrap needs at least 2 segments",
+            );
         }
         if self.min_poses < 10 {
             return bad("min_poses", "at least 10");
         }
         Ok(())
     }
+}
+
+/// True for a finite number above zero.
+fn positive(x: f64) -> bool {
+    x.is_finite() && x > 0.0
 }

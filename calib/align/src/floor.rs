@@ -38,20 +38,37 @@ pub struct FloorEstimate {
 /// Height, roll and pitch of a floor plane given in camera body coordinates, its normal
 /// oriented towards the camera.
 fn attitude(plane: &Plane) -> (f64, f64, f64) {
-    let p = if plane.d < 0.0 { plane.flipped() } else { *plane };
+    let p = if plane.d < 0.0 {
+        plane.flipped()
+    } else {
+        *plane
+    };
     let (roll, pitch) = roll_pitch_from_normal(&p.normal);
     (p.d, roll, pitch)
 }
 
 /// Fits the floor to points in the optical frame and bootstraps the spread of the answer.
-pub fn floor_from_points(points_optical: &[Vector3<f64>], cfg: &FloorConfig) -> Result<FloorEstimate, AlignError> {
-    if let Some(index) = points_optical.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
-        return Err(AlignError::NonFinite { what: "floor points", index });
+pub fn floor_from_points(
+    points_optical: &[Vector3<f64>],
+    cfg: &FloorConfig,
+) -> Result<FloorEstimate, AlignError> {
+    if let Some(index) = points_optical
+        .iter()
+        .position(|p| !p.iter().all(|v| v.is_finite()))
+    {
+        return Err(AlignError::NonFinite {
+            what: "floor points",
+            index,
+        });
     }
     let pts = points_to_body(points_optical);
     let fit = fit_plane_ransac(&pts, &cfg.ransac, "floor plane")?;
     if fit.inliers.len() < cfg.min_inliers {
-        return Err(AlignError::TooFewPoses { what: "floor plane inliers", got: fit.inliers.len(), need: cfg.min_inliers });
+        return Err(AlignError::TooFewPoses {
+            what: "floor plane inliers",
+            got: fit.inliers.len(),
+            need: cfg.min_inliers,
+        });
     }
     let (h, r, p) = attitude(&fit.plane);
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.ransac.seed);
@@ -64,12 +81,23 @@ pub fn floor_from_points(points_optical: &[Vector3<f64>], cfg: &FloorConfig) -> 
         .collect();
     let std = |f: fn(&(f64, f64, f64)) -> f64| {
         let m = samples.iter().map(f).sum::<f64>() / samples.len().max(1) as f64;
-        (samples.iter().map(|s| (f(s) - m).powi(2)).sum::<f64>() / (samples.len().max(2) - 1) as f64).sqrt()
+        (samples.iter().map(|s| (f(s) - m).powi(2)).sum::<f64>()
+            / (samples.len().max(2) - 1) as f64)
+            .sqrt()
     };
     Ok(FloorEstimate {
-        height_m: Estimate { value: h, std: std(|s| s.0) },
-        roll: Estimate { value: r, std: std(|s| s.1) },
-        pitch: Estimate { value: p, std: std(|s| s.2) },
+        height_m: Estimate {
+            value: h,
+            std: std(|s| s.0),
+        },
+        roll: Estimate {
+            value: r,
+            std: std(|s| s.1),
+        },
+        pitch: Estimate {
+            value: p,
+            std: std(|s| s.2),
+        },
         inliers: n,
         rms_m: fit.rms_m,
     })
@@ -83,41 +111,31 @@ pub fn fuse(a: Estimate, b: Estimate) -> Estimate {
         return if wa >= wb { a } else { b };
     }
     if wa + wb == 0.0 {
-        return Estimate { value: 0.5 * (a.value + b.value), std: f64::INFINITY };
+        return Estimate {
+            value: 0.5 * (a.value + b.value),
+            std: f64::INFINITY,
+        };
     }
-    Estimate { value: (wa * a.value + wb * b.value) / (wa + wb), std: (1.0 / (wa + wb)).sqrt() }
+    Estimate {
+        value: (wa * a.value + wb * b.value) / (wa + wb),
+        std: (1.0 / (wa + wb)).sqrt(),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optical::body_from_optical;
     use calib_geom::pose_from_xyz_rpy;
-    use rand_distr::{Distribution, Normal};
 
-    /// Floor points z = 0 in base_link seen by a camera at `mount`, in the optical frame.
     fn floor_points(mount: &calib_geom::Pose3, noise: f64, clutter: usize) -> Vec<Vector3<f64>> {
-        let mut rng = ChaCha8Rng::seed_from_u64(9);
-        let nz = Normal::new(0.0, noise.max(1e-300)).unwrap();
-        let to_opt = body_from_optical().inverse();
-        let mut pts: Vec<Vector3<f64>> = (0..4000)
-            .map(|_| {
-                let floor = nalgebra::Point3::new(rng.gen_range(0.8..4.0), rng.gen_range(-1.5..1.5), if noise > 0.0 { nz.sample(&mut rng) } else { 0.0 });
-                to_opt * (mount.inverse() * floor).coords
-            })
-            .collect();
-        // A wall and a table top: not floor.
-        pts.extend((0..clutter).map(|_| {
-            let p = nalgebra::Point3::new(3.0, rng.gen_range(-1.0..1.0), rng.gen_range(0.1..2.0));
-            to_opt * (mount.inverse() * p).coords
-        }));
-        pts
+        crate::synth::floor_points(mount, 4000, noise, clutter, 9)
     }
 
     #[test]
     fn recovers_height_roll_and_pitch_of_a_tilted_camera() {
         let mount = pose_from_xyz_rpy([0.2, 0.0, 0.9], [0.03, 0.25, -0.4]);
-        let f = floor_from_points(&floor_points(&mount, 0.0, 1000), &FloorConfig::default()).unwrap();
+        let f =
+            floor_from_points(&floor_points(&mount, 0.0, 1000), &FloorConfig::default()).unwrap();
         assert!((f.height_m.value - 0.9).abs() < 1e-9, "{f:?}");
         assert!((f.roll.value - 0.03).abs() < 1e-9 && (f.pitch.value - 0.25).abs() < 1e-9);
         assert_eq!(f.inliers, 4000);
@@ -126,24 +144,56 @@ mod tests {
     #[test]
     fn spread_reflects_the_depth_noise() {
         let mount = pose_from_xyz_rpy([0.2, 0.0, 0.9], [0.03, 0.25, -0.4]);
-        let f = floor_from_points(&floor_points(&mount, 0.005, 500), &FloorConfig::default()).unwrap();
-        assert!((f.height_m.value - 0.9).abs() < 3.0 * f.height_m.std.max(1e-4), "{f:?}");
+        let f =
+            floor_from_points(&floor_points(&mount, 0.005, 500), &FloorConfig::default()).unwrap();
+        assert!(
+            (f.height_m.value - 0.9).abs() < 3.0 * f.height_m.std.max(1e-4),
+            "{f:?}"
+        );
         assert!(f.height_m.std > 1e-5 && f.height_m.std < 1e-3);
         assert!((f.pitch.value - 0.25).abs() < 4.0 * f.pitch.std && f.pitch.std < 1e-3);
     }
 
     #[test]
     fn fusion_weights_by_inverse_variance() {
-        let f = fuse(Estimate { value: 1.0, std: 1.0 }, Estimate { value: 2.0, std: 2.0 });
+        let f = fuse(
+            Estimate {
+                value: 1.0,
+                std: 1.0,
+            },
+            Estimate {
+                value: 2.0,
+                std: 2.0,
+            },
+        );
         assert!((f.value - 1.2).abs() < 1e-12 && (f.std - (0.8f64).sqrt()).abs() < 1e-12);
-        assert_eq!(fuse(Estimate { value: 1.0, std: 0.0 }, Estimate { value: 5.0, std: 1.0 }).value, 1.0);
+        assert_eq!(
+            fuse(
+                Estimate {
+                    value: 1.0,
+                    std: 0.0
+                },
+                Estimate {
+                    value: 5.0,
+                    std: 1.0
+                }
+            )
+            .value,
+            1.0
+        );
     }
 
     #[test]
     fn bad_points_are_refused() {
         let mut pts = floor_points(&pose_from_xyz_rpy([0.0, 0.0, 0.9], [0.0, 0.2, 0.0]), 0.0, 0);
         pts[3].x = f64::NAN;
-        assert!(matches!(floor_from_points(&pts, &FloorConfig::default()), Err(AlignError::NonFinite { index: 3, .. })));
-        assert!(floor_from_points(&pts[4..100], &FloorConfig::default()).is_err(), "too few inliers");
+        assert!(matches!(
+            floor_from_points(&pts, &FloorConfig::default()),
+            Err(AlignError::NonFinite { index: 3, .. })
+        ));
+        assert!(
+            floor_from_points(&pts[4..100], &FloorConfig::default()).is_err(),
+            "too few inliers"
+        );
     }
 }

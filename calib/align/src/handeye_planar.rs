@@ -35,8 +35,14 @@ pub fn motion_pairs(times: &[f64], gaps_s: &[f64]) -> Vec<(usize, usize)> {
     for &g in gaps_s {
         for (i, &t) in times.iter().enumerate() {
             let k = times.partition_point(|&s| s < t + g);
-            let cand = [k.wrapping_sub(1), k].into_iter().filter(|&j| j > i && j < times.len());
-            if let Some(j) = cand.min_by(|&a, &b| (times[a] - t - g).abs().total_cmp(&(times[b] - t - g).abs())) {
+            let cand = [k.wrapping_sub(1), k]
+                .into_iter()
+                .filter(|&j| j > i && j < times.len());
+            if let Some(j) = cand.min_by(|&a, &b| {
+                (times[a] - t - g)
+                    .abs()
+                    .total_cmp(&(times[b] - t - g).abs())
+            }) {
                 if (times[j] - t - g).abs() <= 0.1 * g {
                     out.push((i, j));
                 }
@@ -57,13 +63,24 @@ fn rows(a: &Pose2, b: &Pose2) -> ([[f64; 4]; 2], [f64; 2]) {
 
 /// Solves the planar hand-eye problem from synchronised robot and levelled camera poses
 /// over the given motion pairs.
-pub fn solve(robot: &[Pose2], camera: &[Pose2], pairs: &[(usize, usize)]) -> Result<PlanarHandEye, AlignError> {
+pub fn solve(
+    robot: &[Pose2],
+    camera: &[Pose2],
+    pairs: &[(usize, usize)],
+) -> Result<PlanarHandEye, AlignError> {
     if pairs.len() < 4 {
-        return Err(AlignError::TooFewPoses { what: "closed-form hand-eye (motion pairs)", got: pairs.len(), need: 4 });
+        return Err(AlignError::TooFewPoses {
+            what: "closed-form hand-eye (motion pairs)",
+            got: pairs.len(),
+            need: 4,
+        });
     }
     let mut ata = Matrix4::<f64>::zeros();
     let mut atb = Vector4::<f64>::zeros();
-    let motions: Vec<(Pose2, Pose2)> = pairs.iter().map(|&(i, j)| (robot[i].between(&robot[j]), camera[i].between(&camera[j]))).collect();
+    let motions: Vec<(Pose2, Pose2)> = pairs
+        .iter()
+        .map(|&(i, j)| (robot[i].between(&robot[j]), camera[i].between(&camera[j])))
+        .collect();
     for (a, b) in &motions {
         let (r, rhs) = rows(a, b);
         for k in 0..2 {
@@ -74,18 +91,25 @@ pub fn solve(robot: &[Pose2], camera: &[Pose2], pairs: &[(usize, usize)]) -> Res
     }
     let eig = SymmetricEigen::new(ata);
     let (lo, hi) = (eig.eigenvalues.min(), eig.eigenvalues.max());
-    if !(lo > 1e-10 * hi) {
+    if lo.is_nan() || lo <= 1e-10 * hi {
         return Err(AlignError::Degenerate {
             what: "closed-form hand-eye",
-            reason: "the motion pairs do not determine x, y and yaw (no rotation or no translation)".into(),
+            reason:
+                "the motion pairs do not determine x, y and yaw (no rotation or no translation)"
+                    .into(),
         });
     }
-    let u = ata.cholesky().ok_or_else(|| AlignError::Solver("normal equations not positive definite".into()))?.solve(&atb);
+    let u = ata
+        .cholesky()
+        .ok_or_else(|| AlignError::Solver("normal equations not positive definite".into()))?
+        .solve(&atb);
     let sq: f64 = motions
         .iter()
         .map(|(a, b)| {
             let (r, rhs) = rows(a, b);
-            (0..2).map(|k| (Vector4::from(r[k]).dot(&u) - rhs[k]).powi(2)).sum::<f64>()
+            (0..2)
+                .map(|k| (Vector4::from(r[k]).dot(&u) - rhs[k]).powi(2))
+                .sum::<f64>()
         })
         .sum();
     Ok(PlanarHandEye {
@@ -105,7 +129,10 @@ mod tests {
 
     fn drive(mount: &Pose2, cam_scale: f64) -> (Vec<f64>, Vec<Pose2>, Vec<Pose2>) {
         let t: Vec<f64> = (0..900).map(|k| k as f64 * 0.1).collect();
-        let robot: Vec<Pose2> = t.iter().map(|&s| crate::synth::path_pose(crate::synth::DrivePath::FigureEight, s)).collect();
+        let robot: Vec<Pose2> = t
+            .iter()
+            .map(|&s| crate::synth::path_pose(crate::synth::DrivePath::FigureEight, s))
+            .collect();
         let cam = robot
             .iter()
             .map(|r| {
@@ -123,7 +150,10 @@ mod tests {
         let pairs = motion_pairs(&t, &[1.0, 2.0, 4.0]);
         assert!(pairs.len() > 2500, "{}", pairs.len());
         let h = solve(&robot, &cam, &pairs).unwrap();
-        assert!((h.x - 0.25).abs() < 1e-9 && (h.y + 0.12).abs() < 1e-9, "{h:?}");
+        assert!(
+            (h.x - 0.25).abs() < 1e-9 && (h.y + 0.12).abs() < 1e-9,
+            "{h:?}"
+        );
         assert!(normalize_angle(h.yaw - 2.8).abs() < 1e-9 && (h.scale - 1.0 / 1.02).abs() < 1e-9);
         assert!(h.rms_m < 1e-9);
     }
@@ -133,8 +163,16 @@ mod tests {
         let t: Vec<f64> = (0..100).map(|k| k as f64 * 0.1).collect();
         let pairs = motion_pairs(&t, &[1.0]);
         assert_eq!(pairs.iter().filter(|&&(i, j)| j == i + 10).count(), 90);
-        assert!(pairs.iter().all(|&(i, j)| (t[j] - t[i] - 1.0).abs() <= 0.1 + 1e-9), "{pairs:?}");
+        assert!(
+            pairs
+                .iter()
+                .all(|&(i, j)| (t[j] - t[i] - 1.0).abs() <= 0.1 + 1e-9),
+            "{pairs:?}"
+        );
         let line: Vec<Pose2> = t.iter().map(|&s| Pose2::new(0.4 * s, 0.0, 0.0)).collect();
-        assert!(matches!(solve(&line, &line, &pairs), Err(AlignError::Degenerate { .. })));
+        assert!(matches!(
+            solve(&line, &line, &pairs),
+            Err(AlignError::Degenerate { .. })
+        ));
     }
 }

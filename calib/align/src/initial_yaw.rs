@@ -27,11 +27,18 @@ pub fn farthest_pair(points: &[Pose2]) -> Option<(usize, usize)> {
 /// makes it approximate, which is why the swarm searches around it.
 pub fn initial_yaw(robot: &[Pose2], camera: &[Pose2]) -> Result<f64, AlignError> {
     let n = robot.len().min(camera.len());
-    let (i, j) = farthest_pair(&camera[..n]).ok_or(AlignError::TooFewPoses { what: "initial yaw", got: n, need: 2 })?;
+    let (i, j) = farthest_pair(&camera[..n]).ok_or(AlignError::TooFewPoses {
+        what: "initial yaw",
+        got: n,
+        need: 2,
+    })?;
     let (cx, cy) = (camera[j].x - camera[i].x, camera[j].y - camera[i].y);
     let (rx, ry) = (robot[j].x - robot[i].x, robot[j].y - robot[i].y);
     if cx.hypot(cy) < 1e-6 || rx.hypot(ry) < 1e-6 {
-        return Err(AlignError::Degenerate { what: "initial yaw", reason: "the camera or the robot did not move".into() });
+        return Err(AlignError::Degenerate {
+            what: "initial yaw",
+            reason: "the camera or the robot did not move".into(),
+        });
     }
     Ok(normalize_angle(ry.atan2(rx) - cy.atan2(cx)))
 }
@@ -48,7 +55,10 @@ mod tests {
         let rel: Vec<Pose2> = robot.iter().map(|r| robot[0].between(r)).collect();
         for (yaw, x, tol) in [(0.7, 0.0, 1e-9), (-2.5, 0.0, 1e-9), (1.2, 0.3, 0.1)] {
             let mount = Pose2::new(x, -x, yaw);
-            let cam: Vec<Pose2> = rel.iter().map(|a| mount.inverse().compose(a).compose(&mount)).collect();
+            let cam: Vec<Pose2> = rel
+                .iter()
+                .map(|a| mount.inverse().compose(a).compose(&mount))
+                .collect();
             let est = initial_yaw(&rel, &cam).unwrap();
             assert!(normalize_angle(est - yaw).abs() < tol, "yaw {yaw}: {est}");
         }
@@ -56,7 +66,12 @@ mod tests {
 
     #[test]
     fn farthest_pair_is_the_diameter() {
-        let pts = [Pose2::new(0.0, 0.0, 0.0), Pose2::new(3.0, 4.0, 0.0), Pose2::new(1.0, 1.0, 0.0), Pose2::new(-1.0, 0.0, 0.0)];
+        let pts = [
+            Pose2::new(0.0, 0.0, 0.0),
+            Pose2::new(3.0, 4.0, 0.0),
+            Pose2::new(1.0, 1.0, 0.0),
+            Pose2::new(-1.0, 0.0, 0.0),
+        ];
         assert_eq!(farthest_pair(&pts), Some((1, 3)));
         assert!(initial_yaw(&[pts[0]; 5], &[pts[0]; 5]).is_err());
     }

@@ -14,17 +14,20 @@ mod error;
 pub mod floor;
 pub mod handeye_planar;
 pub mod initial_yaw;
+pub mod observability;
 pub mod optical;
 pub mod plane;
 pub mod pso;
-pub mod observability;
 pub mod refine;
 pub mod result;
 pub mod sync;
 pub mod synth;
 pub mod uncertainty;
 
-pub use config::{AlignConfig, FloorConfig, ObservabilityConfig, PsoConfig, RansacConfig, RefineConfig, UncertaintyConfig};
-pub use error::AlignError;
 pub use align::align;
+pub use config::{
+    AlignConfig, FloorConfig, ObservabilityConfig, PsoConfig, RansacConfig, RefineConfig,
+    UncertaintyConfig,
+};
+pub use error::AlignError;
 pub use result::{CameraMount, HeightSource, StdDev, ThesisResult, Verdict};

@@ -68,7 +68,10 @@ pub fn drive_quality(robot: &[Pose2], times: &[f64], cfg: &ObservabilityConfig) 
         path += (w[1].x - w[0].x).hypot(w[1].y - w[0].y);
     }
     let n = robot.len().max(1) as f64;
-    let (mx, my) = (robot.iter().map(|p| p.x).sum::<f64>() / n, robot.iter().map(|p| p.y).sum::<f64>() / n);
+    let (mx, my) = (
+        robot.iter().map(|p| p.x).sum::<f64>() / n,
+        robot.iter().map(|p| p.y).sum::<f64>() / n,
+    );
     let cov = robot.iter().fold(Matrix2::zeros(), |c, p| {
         let v = nalgebra::Vector2::new(p.x - mx, p.y - my);
         c + v * v.transpose() / n
@@ -86,7 +89,11 @@ pub fn drive_quality(robot: &[Pose2], times: &[f64], cfg: &ObservabilityConfig) 
         spread_major_m: eig.max().max(0.0).sqrt(),
         spread_minor_m: eig.min().max(0.0).sqrt(),
         max_camera_gap_s: gaps.iter().copied().fold(0.0, f64::max),
-        coverage: if duration > 0.0 { 1.0 - lost / duration } else { 0.0 },
+        coverage: if duration > 0.0 {
+            1.0 - lost / duration
+        } else {
+            0.0
+        },
         loop_closed: loop_closed(robot, cfg.loop_radius_m),
     }
 }
@@ -101,7 +108,11 @@ fn loop_closed(robot: &[Pose2], radius: f64) -> bool {
     let step = (robot.len() / 2000).max(1);
     let idx: Vec<usize> = (0..robot.len()).step_by(step).collect();
     let need = (10.0 * radius).max(5.0);
-    idx.iter().any(|&i| idx.iter().any(|&j| s[j] - s[i] >= need && (robot[j].x - robot[i].x).hypot(robot[j].y - robot[i].y) < radius))
+    idx.iter().any(|&i| {
+        idx.iter().any(|&j| {
+            s[j] - s[i] >= need && (robot[j].x - robot[i].x).hypot(robot[j].y - robot[i].y) < radius
+        })
+    })
 }
 
 /// Judges the drive: which parameters it cannot determine and which conditions it misses.
@@ -109,7 +120,10 @@ pub fn assess(q: &DriveQuality, cfg: &ObservabilityConfig) -> Observability {
     let mut refused = Vec::new();
     let mut refuse = |params: &[&str], reason: &str| {
         for p in params {
-            refused.push(Refusal { parameter: p.to_string(), reason: reason.to_string() });
+            refused.push(Refusal {
+                parameter: p.to_string(),
+                reason: reason.to_string(),
+            });
         }
     };
     let turned = q.total_rotation_deg >= cfg.min_total_rotation_deg;
@@ -120,34 +134,64 @@ pub fn assess(q: &DriveQuality, cfg: &ObservabilityConfig) -> Observability {
             "turning on the spot ({:.2} m of path): only the camera's distance from the turning axis is determined",
             q.path_length_m
         ));
-        refuse(&["x", "y", "yaw"], "turning on the spot: the mount's yaw and the direction of its x/y offset trade off");
+        refuse(
+            &["x", "y", "yaw"],
+            "turning on the spot: the mount's yaw and the direction of its x/y offset trade off",
+        );
         refuse(&["scale"], "turning on the spot: without travel the camera trajectory's scale cannot be told from the offset's length");
     } else if !turned && q.spread_minor_m < cfg.min_cross_spread_m {
         degenerate = Some(format!(
             "straight-line drive ({:.0}° of turning, {:.2} m across the line): the mount cannot be determined",
             q.total_rotation_deg, q.spread_minor_m
         ));
-        refuse(&["x", "y"], "no rotation: the mount's x/y offset does not change the camera's path");
+        refuse(
+            &["x", "y"],
+            "no rotation: the mount's x/y offset does not change the camera's path",
+        );
         refuse(&["yaw"], "straight line: yaw would rest only on the assumption that the robot moves along its x axis");
-        refuse(&["roll", "pitch"], "straight line: the trajectory plane is undefined and there is no rotation axis");
+        refuse(
+            &["roll", "pitch"],
+            "straight line: the trajectory plane is undefined and there is no rotation axis",
+        );
         refuse(&["time_offset"], "no rotation to match in time");
     } else if !moved && !turned {
         degenerate = Some("the robot hardly moved".into());
-        refuse(&["x", "y", "yaw", "roll", "pitch", "time_offset", "scale"], "the robot hardly moved");
+        refuse(
+            &["x", "y", "yaw", "roll", "pitch", "time_offset", "scale"],
+            "the robot hardly moved",
+        );
     } else if !turned {
-        refuse(&["x", "y"], &format!("only {:.0}° of turning: the mount's x/y offset is not determined", q.total_rotation_deg));
+        refuse(
+            &["x", "y"],
+            &format!(
+                "only {:.0}° of turning: the mount's x/y offset is not determined",
+                q.total_rotation_deg
+            ),
+        );
     }
     let mut weak = Vec::new();
     if q.left_turn_deg < cfg.min_turn_each_way_deg || q.right_turn_deg < cfg.min_turn_each_way_deg {
-        weak.push(format!("turns in one direction only ({:.0}° left, {:.0}° right)", q.left_turn_deg, q.right_turn_deg));
+        weak.push(format!(
+            "turns in one direction only ({:.0}° left, {:.0}° right)",
+            q.left_turn_deg, q.right_turn_deg
+        ));
     }
     if q.coverage < cfg.min_coverage {
-        weak.push(format!("camera tracking lost for {:.0}% of the drive (longest gap {:.1} s)", 100.0 * (1.0 - q.coverage), q.max_camera_gap_s));
+        weak.push(format!(
+            "camera tracking lost for {:.0}% of the drive (longest gap {:.1} s)",
+            100.0 * (1.0 - q.coverage),
+            q.max_camera_gap_s
+        ));
     }
     if !q.loop_closed {
         weak.push("no loop closed: the SLAM trajectories may have drifted".into());
     }
-    Observability { quality: q.clone(), degenerate, refused, weak }
+    Observability {
+        quality: q.clone(),
+        degenerate,
+        refused,
+        weak,
+    }
 }
 
 #[cfg(test)]
@@ -156,7 +200,9 @@ mod tests {
     use crate::synth::{path_pose, DrivePath};
 
     fn judge(path: DrivePath, seconds: f64) -> Observability {
-        let times: Vec<f64> = (0..(seconds * 10.0) as usize).map(|k| k as f64 * 0.1).collect();
+        let times: Vec<f64> = (0..(seconds * 10.0) as usize)
+            .map(|k| k as f64 * 0.1)
+            .collect();
         let robot: Vec<Pose2> = times.iter().map(|&t| path_pose(path, t)).collect();
         let cfg = ObservabilityConfig::default();
         assess(&drive_quality(&robot, &times, &cfg), &cfg)
@@ -165,7 +211,10 @@ mod tests {
     #[test]
     fn a_figure_eight_passes_every_condition() {
         let o = judge(DrivePath::FigureEight, 180.0);
-        assert!(o.degenerate.is_none() && o.refused.is_empty() && o.weak.is_empty(), "{o:?}");
+        assert!(
+            o.degenerate.is_none() && o.refused.is_empty() && o.weak.is_empty(),
+            "{o:?}"
+        );
         assert!(o.quality.left_turn_deg > 360.0 && o.quality.right_turn_deg > 360.0);
         assert!(o.quality.loop_closed && o.quality.coverage == 1.0);
     }
@@ -173,25 +222,50 @@ mod tests {
     #[test]
     fn degenerate_drives_are_refused_with_the_reason() {
         let line = judge(DrivePath::Straight, 60.0);
-        assert!(line.degenerate.as_deref().unwrap().starts_with("straight-line drive"));
+        assert!(line
+            .degenerate
+            .as_deref()
+            .unwrap()
+            .starts_with("straight-line drive"));
         let names: Vec<&str> = line.refused.iter().map(|r| r.parameter.as_str()).collect();
-        assert!(["x", "y", "roll", "pitch"].iter().all(|p| names.contains(p)), "{names:?}");
+        assert!(
+            ["x", "y", "roll", "pitch"]
+                .iter()
+                .all(|p| names.contains(p)),
+            "{names:?}"
+        );
         let spin = judge(DrivePath::Spin, 60.0);
-        assert!(spin.degenerate.as_deref().unwrap().starts_with("turning on the spot"));
+        assert!(spin
+            .degenerate
+            .as_deref()
+            .unwrap()
+            .starts_with("turning on the spot"));
         let names: Vec<&str> = spin.refused.iter().map(|r| r.parameter.as_str()).collect();
         assert!(names.contains(&"scale") && names.contains(&"yaw") && !names.contains(&"roll"));
         let circle = judge(DrivePath::Circle, 60.0);
-        assert!(circle.degenerate.is_none() && circle.weak.iter().any(|w| w.starts_with("turns in one direction")));
+        assert!(
+            circle.degenerate.is_none()
+                && circle
+                    .weak
+                    .iter()
+                    .any(|w| w.starts_with("turns in one direction"))
+        );
     }
 
     #[test]
     fn gaps_in_tracking_are_measured() {
         let mut times: Vec<f64> = (0..1800).map(|k| k as f64 * 0.1).collect();
         times.retain(|&t| !(50.0..80.0).contains(&t));
-        let robot: Vec<Pose2> = times.iter().map(|&t| path_pose(DrivePath::FigureEight, t)).collect();
+        let robot: Vec<Pose2> = times
+            .iter()
+            .map(|&t| path_pose(DrivePath::FigureEight, t))
+            .collect();
         let cfg = ObservabilityConfig::default();
         let o = assess(&drive_quality(&robot, &times, &cfg), &cfg);
-        assert!((o.quality.max_camera_gap_s - 30.1).abs() < 1e-6 && (o.quality.coverage - (1.0 - 30.1 / 179.9)).abs() < 1e-6);
+        assert!(
+            (o.quality.max_camera_gap_s - 30.1).abs() < 1e-6
+                && (o.quality.coverage - (1.0 - 30.1 / 179.9)).abs() < 1e-6
+        );
         assert!(o.weak.iter().any(|w| w.starts_with("camera tracking lost")));
     }
 }

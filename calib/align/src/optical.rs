@@ -43,14 +43,26 @@ mod tests {
     #[test]
     fn optical_axes_land_on_the_rep103_body_axes() {
         let r = body_from_optical();
-        assert!((r * Vector3::z() - Vector3::x()).norm() < 1e-12, "optical z is forward");
-        assert!((r * Vector3::x() + Vector3::y()).norm() < 1e-12, "optical x is right");
-        assert!((r * Vector3::y() + Vector3::z()).norm() < 1e-12, "optical y is down");
+        assert!(
+            (r * Vector3::z() - Vector3::x()).norm() < 1e-12,
+            "optical z is forward"
+        );
+        assert!(
+            (r * Vector3::x() + Vector3::y()).norm() < 1e-12,
+            "optical x is right"
+        );
+        assert!(
+            (r * Vector3::y() + Vector3::z()).norm() < 1e-12,
+            "optical y is down"
+        );
         // The usual base-to-optical quaternion (x y z w) = (-0.5, 0.5, -0.5, 0.5).
         let q = r.coords;
         let expect = [-0.5, 0.5, -0.5, 0.5];
         let sign = q[3].signum();
-        assert!((0..4).all(|i| (q[i] * sign - expect[i]).abs() < 1e-12), "{q:?}");
+        assert!(
+            (0..4).all(|i| (q[i] * sign - expect[i]).abs() < 1e-12),
+            "{q:?}"
+        );
     }
 
     #[test]
@@ -67,6 +79,9 @@ mod tests {
         let back = optical_from_body_pose(&body);
         assert!((back.translation.vector - opt.translation.vector).norm() < 1e-12);
         let pts = points_to_body(&[Vector3::new(0.0, 1.0, 2.0)]);
-        assert!((pts[0] - Vector3::new(2.0, 0.0, -1.0)).norm() < 1e-12, "1 m below, 2 m ahead");
+        assert!(
+            (pts[0] - Vector3::new(2.0, 0.0, -1.0)).norm() < 1e-12,
+            "1 m below, 2 m ahead"
+        );
     }
 }

@@ -61,18 +61,42 @@ pub struct RefineResult {
 impl<'a> RefineData<'a> {
     /// Prepares the refinement: camera poses are thinned to `cfg.max_rate_hz` and the pairs
     /// kept whose instants stay inside the robot's span for any offset within bounds.
-    pub fn new(robot: &'a Trajectory, times: &[f64], camera: &[Pose3], z: f64, cfg: &RefineConfig) -> Result<Self, AlignError> {
-        let span = robot.span().ok_or(AlignError::TooFewPoses { what: "refinement (robot poses)", got: 0, need: 2 })?;
-        let rate = if times.len() > 1 { (times.len() - 1) as f64 / (times[times.len() - 1] - times[0]) } else { 1.0 };
+    pub fn new(
+        robot: &'a Trajectory,
+        times: &[f64],
+        camera: &[Pose3],
+        z: f64,
+        cfg: &RefineConfig,
+    ) -> Result<Self, AlignError> {
+        let span = robot.span().ok_or(AlignError::TooFewPoses {
+            what: "refinement (robot poses)",
+            got: 0,
+            need: 2,
+        })?;
+        let rate = if times.len() > 1 {
+            (times.len() - 1) as f64 / (times[times.len() - 1] - times[0])
+        } else {
+            1.0
+        };
         let step = (rate / cfg.max_rate_hz - 1e-6).ceil().max(1.0) as usize;
         let times: Vec<f64> = times.iter().step_by(step).copied().collect();
         let camera: Vec<Pose3> = camera.iter().step_by(step).copied().collect();
-        let margin = if cfg.estimate_time_offset { cfg.max_time_offset_s } else { 0.0 };
+        let margin = if cfg.estimate_time_offset {
+            cfg.max_time_offset_s
+        } else {
+            0.0
+        };
         let inside = |t: f64| t - margin >= span.0 && t + margin <= span.1;
-        let pairs: Vec<(usize, usize)> =
-            motion_pairs(&times, &cfg.pair_gaps_s).into_iter().filter(|&(i, j)| inside(times[i]) && inside(times[j])).collect();
+        let pairs: Vec<(usize, usize)> = motion_pairs(&times, &cfg.pair_gaps_s)
+            .into_iter()
+            .filter(|&(i, j)| inside(times[i]) && inside(times[j]))
+            .collect();
         if pairs.len() < 10 {
-            return Err(AlignError::TooFewPoses { what: "refinement (motion pairs)", got: pairs.len(), need: 10 });
+            return Err(AlignError::TooFewPoses {
+                what: "refinement (motion pairs)",
+                got: pairs.len(),
+                need: 10,
+            });
         }
         let mut free = vec![0, 1, 2, 3, 4];
         if cfg.estimate_time_offset {
@@ -102,8 +126,15 @@ impl<'a> RefineData<'a> {
     /// interpolated once, then the pairs composed).
     fn robot_motions(&self, dt: f64, sel: &[usize]) -> Vec<Pose3> {
         let (t0, t1) = self.robot.span().unwrap_or((0.0, 0.0));
-        let poses: Vec<Pose3> =
-            self.times.iter().map(|t| self.robot.pose_at((t + dt).clamp(t0, t1)).unwrap_or_else(Pose3::identity)).collect();
+        let poses: Vec<Pose3> = self
+            .times
+            .iter()
+            .map(|t| {
+                self.robot
+                    .pose_at((t + dt).clamp(t0, t1))
+                    .unwrap_or_else(Pose3::identity)
+            })
+            .collect();
         sel.iter()
             .map(|&k| {
                 let (i, j) = self.pairs[k];
@@ -118,12 +149,19 @@ impl<'a> RefineData<'a> {
         let mut b = self.camera[i].inverse() * self.camera[j];
         b.translation.vector *= scale;
         let rt = (a * mount).translation.vector - (mount * b).translation.vector;
-        let rr = (mount.rotation.inverse() * a.rotation * mount.rotation * b.rotation.inverse()).scaled_axis();
+        let rr = (mount.rotation.inverse() * a.rotation * mount.rotation * b.rotation.inverse())
+            .scaled_axis();
         [rt / self.sigma_t, rr / self.sigma_r]
     }
 
     /// All weighted residuals over the pairs `sel`, given the robot motions of those pairs.
-    fn residuals(&self, p: &[f64; 7], sel: &[usize], motions: &[Pose3], w: &[[f64; 2]]) -> DVector<f64> {
+    fn residuals(
+        &self,
+        p: &[f64; 7],
+        sel: &[usize],
+        motions: &[Pose3],
+        w: &[[f64; 2]],
+    ) -> DVector<f64> {
         let mount = self.mount(p);
         let mut out = DVector::zeros(6 * sel.len());
         for (n, (&k, a)) in sel.iter().zip(motions).enumerate() {
@@ -143,17 +181,38 @@ impl<'a> RefineData<'a> {
         let w: Vec<[f64; 2]> = all
             .iter()
             .zip(&motions)
-            .map(|(&i, a)| self.pair_residual(&mount, p[SCALE], i, a).map(|r| if r.norm() <= k { 1.0 } else { k / r.norm() }))
+            .map(|(&i, a)| {
+                self.pair_residual(&mount, p[SCALE], i, a).map(|r| {
+                    if r.norm() <= k {
+                        1.0
+                    } else {
+                        k / r.norm()
+                    }
+                })
+            })
             .collect();
         let full = w.iter().flatten().filter(|&&x| x == 1.0).count() as f64 / (2 * w.len()) as f64;
         (w, full)
     }
 
     /// Solves the weighted problem over the pairs `sel` (with their weights) from `start`.
-    pub fn solve(&self, start: [f64; 7], sel: &[usize], weights: &[[f64; 2]], patience: usize) -> Result<[f64; 7], AlignError> {
+    pub fn solve(
+        &self,
+        start: [f64; 7],
+        sel: &[usize],
+        weights: &[[f64; 2]],
+        patience: usize,
+    ) -> Result<[f64; 7], AlignError> {
         let problem = Problem::new(self, start, sel.to_vec(), weights.to_vec());
-        let (done, report) = LevenbergMarquardt::new().with_patience(patience).minimize(problem);
-        if report.termination.was_usage_issue() || matches!(report.termination, levenberg_marquardt::TerminationReason::Numerical(_)) {
+        let (done, report) = LevenbergMarquardt::new()
+            .with_patience(patience)
+            .minimize(problem);
+        if report.termination.was_usage_issue()
+            || matches!(
+                report.termination,
+                levenberg_marquardt::TerminationReason::Numerical(_)
+            )
+        {
             return Err(AlignError::Solver(format!("{:?}", report.termination)));
         }
         Ok(done.full)
@@ -161,11 +220,19 @@ impl<'a> RefineData<'a> {
 
     /// The weighted residuals and their Jacobian (free parameters as columns) over all pairs
     /// at `p`; rows `6k..6k+6` belong to pair `k`.
-    pub fn linearize(&self, p: [f64; 7], weights: &[[f64; 2]]) -> Result<(DVector<f64>, DMatrix<f64>), AlignError> {
+    pub fn linearize(
+        &self,
+        p: [f64; 7],
+        weights: &[[f64; 2]],
+    ) -> Result<(DVector<f64>, DMatrix<f64>), AlignError> {
         let sel: Vec<usize> = (0..self.pairs.len()).collect();
         let problem = Problem::new(self, p, sel, weights.to_vec());
-        let r = problem.residuals().ok_or_else(|| AlignError::Solver("non-finite residuals".into()))?;
-        let j = problem.jacobian().ok_or_else(|| AlignError::Solver("non-finite Jacobian".into()))?;
+        let r = problem
+            .residuals()
+            .ok_or_else(|| AlignError::Solver("non-finite residuals".into()))?;
+        let j = problem
+            .jacobian()
+            .ok_or_else(|| AlignError::Solver("non-finite Jacobian".into()))?;
         Ok((r, j))
     }
 
@@ -209,7 +276,11 @@ impl<'a> RefineData<'a> {
 }
 
 /// Runs the IRLS loop from `start` and returns the estimate with its covariance.
-pub fn refine(data: &RefineData, start: [f64; 7], cfg: &RefineConfig) -> Result<RefineResult, AlignError> {
+pub fn refine(
+    data: &RefineData,
+    start: [f64; 7],
+    cfg: &RefineConfig,
+) -> Result<RefineResult, AlignError> {
     let all: Vec<usize> = (0..data.pairs.len()).collect();
     let mut weights = vec![[1.0, 1.0]; all.len()];
     let mut p = start;
@@ -249,9 +320,20 @@ struct Problem<'a, 'b> {
 }
 
 impl<'a, 'b> Problem<'a, 'b> {
-    fn new(data: &'b RefineData<'a>, full: [f64; 7], sel: Vec<usize>, weights: Vec<[f64; 2]>) -> Self {
+    fn new(
+        data: &'b RefineData<'a>,
+        full: [f64; 7],
+        sel: Vec<usize>,
+        weights: Vec<[f64; 2]>,
+    ) -> Self {
         let motions = data.robot_motions(full[DT], &sel);
-        Self { data, full, sel, weights, motions }
+        Self {
+            data,
+            full,
+            sel,
+            weights,
+            motions,
+        }
     }
 }
 
@@ -271,11 +353,16 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
     }
 
     fn params(&self) -> DVector<f64> {
-        DVector::from_iterator(self.data.free.len(), self.data.free.iter().map(|&i| self.full[i]))
+        DVector::from_iterator(
+            self.data.free.len(),
+            self.data.free.iter().map(|&i| self.full[i]),
+        )
     }
 
     fn residuals(&self) -> Option<DVector<f64>> {
-        let r = self.data.residuals(&self.full, &self.sel, &self.motions, &self.weights);
+        let r = self
+            .data
+            .residuals(&self.full, &self.sel, &self.motions, &self.weights);
         r.iter().all(|v| v.is_finite()).then_some(r)
     }
 
@@ -308,31 +395,59 @@ mod tests {
 
     fn data_of(d: &crate::synth::SynthDrive) -> (Vec<f64>, Vec<Pose3>) {
         let cam = optical_to_body(&d.camera_optical);
-        (cam.poses().iter().map(|p| p.t).collect(), cam.poses().iter().map(|p| p.pose).collect())
+        (
+            cam.poses().iter().map(|p| p.t).collect(),
+            cam.poses().iter().map(|p| p.pose).collect(),
+        )
     }
 
     #[test]
     fn converges_to_the_exact_mount_offset_and_scale_from_a_perturbed_start() {
-        let d = synthesize(&SynthConfig { duration_s: 90.0, time_offset_s: 0.02, camera_scale: 1.01, ..SynthConfig::default() });
+        let d = synthesize(&SynthConfig {
+            duration_s: 90.0,
+            time_offset_s: 0.02,
+            camera_scale: 1.01,
+            ..SynthConfig::default()
+        });
         let (t, cam) = data_of(&d);
         let cfg = RefineConfig::default();
         let data = RefineData::new(&d.robot, &t, &cam, d.mount.translation.z, &cfg).unwrap();
         let rpy = rpy_of(&d.mount);
         let m = d.mount.translation.vector;
-        let start = [m.x + 0.05, m.y - 0.05, rpy[2] + 0.05, rpy[0] - 0.03, rpy[1] + 0.03, 0.0, 1.0];
+        let start = [
+            m.x + 0.05,
+            m.y - 0.05,
+            rpy[2] + 0.05,
+            rpy[0] - 0.03,
+            rpy[1] + 0.03,
+            0.0,
+            1.0,
+        ];
         let r = refine(&data, start, &cfg).unwrap();
         let p = r.params;
-        assert!((p[0] - m.x).abs() < 1e-6 && (p[1] - m.y).abs() < 1e-6, "{p:?}");
+        assert!(
+            (p[0] - m.x).abs() < 1e-6 && (p[1] - m.y).abs() < 1e-6,
+            "{p:?}"
+        );
         for (a, b) in [(p[2], rpy[2]), (p[3], rpy[0]), (p[4], rpy[1])] {
             assert!((a - b).abs() < 1e-7, "{a} vs {b}");
         }
-        assert!((p[DT] - 0.02).abs() < 1e-5 && (p[SCALE] - 1.0 / 1.01).abs() < 1e-7, "{p:?}");
+        assert!(
+            (p[DT] - 0.02).abs() < 1e-5 && (p[SCALE] - 1.0 / 1.01).abs() < 1e-7,
+            "{p:?}"
+        );
         assert!(r.rms_translation_m < 1e-6 && r.inlier_fraction == 1.0);
     }
 
     #[test]
     fn huber_weights_tame_outlier_poses() {
-        let d = synthesize(&SynthConfig { duration_s: 90.0, noise_translation_m: 0.01, noise_rotation_deg: 0.2, seed: 5, ..SynthConfig::default() });
+        let d = synthesize(&SynthConfig {
+            duration_s: 90.0,
+            noise_translation_m: 0.01,
+            noise_rotation_deg: 0.2,
+            seed: 5,
+            ..SynthConfig::default()
+        });
         let (t, mut cam) = data_of(&d);
         // Tracking glitches: every 97th pose jumps 30 cm.
         for k in (50..cam.len()).step_by(97) {
@@ -343,7 +458,11 @@ mod tests {
         let rpy = rpy_of(&d.mount);
         let m = d.mount.translation.vector;
         let r = refine(&data, [m.x, m.y, rpy[2], rpy[0], rpy[1], 0.0, 1.0], &cfg).unwrap();
-        assert!((r.params[0] - m.x).hypot(r.params[1] - m.y) < 0.01, "{:?}", r.params);
+        assert!(
+            (r.params[0] - m.x).hypot(r.params[1] - m.y) < 0.01,
+            "{:?}",
+            r.params
+        );
         assert!(r.inlier_fraction < 0.99, "glitches are down-weighted");
         // The covariance is positive on the free diagonal.
         assert!((0..7).all(|i| r.covariance[i][i] > 0.0));

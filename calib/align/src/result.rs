@@ -111,7 +111,11 @@ pub fn pose_numbers(p: &Pose3) -> ([f64; 3], [f64; 3], [f64; 4]) {
     let t = p.translation.vector;
     let q = p.rotation.coords;
     let q = if q[3] < 0.0 { -q } else { q };
-    (t.into(), rpy_of(p).map(f64::to_degrees), [q[0], q[1], q[2], q[3]])
+    (
+        t.into(),
+        rpy_of(p).map(f64::to_degrees),
+        [q[0], q[1], q[2], q[3]],
+    )
 }
 
 impl CameraMount {
@@ -124,6 +128,9 @@ impl CameraMount {
     pub fn pose(&self) -> Option<Pose3> {
         let [x, y, z] = self.xyz_m;
         let [r, p, w] = self.rpy_deg;
-        Some(calib_geom::pose_from_xyz_rpy([x?, y?, z?], [r?.to_radians(), p?.to_radians(), w?.to_radians()]))
+        Some(calib_geom::pose_from_xyz_rpy(
+            [x?, y?, z?],
+            [r?.to_radians(), p?.to_radians(), w?.to_radians()],
+        ))
     }
 }

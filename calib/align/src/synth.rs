@@ -7,12 +7,12 @@
 //! optional per-pose noise, a scale error and a clock offset.
 
 use calib_geom::{pose_from_xyz_rpy, se3_exp, Pose2, Pose3, StampedPose, Trajectory};
-use nalgebra::Vector6;
-use rand::SeedableRng;
+use nalgebra::{Point3, Vector3, Vector6};
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use crate::optical::optical_from_body_pose;
+use crate::optical::{body_from_optical, optical_from_body_pose};
 
 /// Shape of a synthetic drive.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -83,7 +83,14 @@ pub struct SynthDrive {
 
 /// A mount like a tilted head camera: x 0.25, y −0.12, z 0.9 m; roll 1.5°, pitch 12°, yaw −20°.
 pub fn default_mount() -> Pose3 {
-    pose_from_xyz_rpy([0.25, -0.12, 0.9], [1.5f64.to_radians(), 12f64.to_radians(), (-20f64).to_radians()])
+    pose_from_xyz_rpy(
+        [0.25, -0.12, 0.9],
+        [
+            1.5f64.to_radians(),
+            12f64.to_radians(),
+            (-20f64).to_radians(),
+        ],
+    )
 }
 
 /// Start time of every synthetic robot trajectory (not zero, to catch stamp mix-ups).
@@ -113,7 +120,10 @@ pub fn robot_trajectory(path: DrivePath, duration_s: f64, rate_hz: f64) -> Traje
     let poses = (0..n)
         .map(|k| {
             let t = k as f64 / rate_hz;
-            StampedPose { t: T0 + t, pose: path_pose(path, t).to_iso3() }
+            StampedPose {
+                t: T0 + t,
+                pose: path_pose(path, t).to_iso3(),
+            }
         })
         .collect();
     Trajectory::new(poses).expect("increasing stamps")
@@ -136,10 +146,19 @@ pub fn camera_from_robot(robot: &Trajectory, cfg: &SynthConfig) -> Trajectory {
             let mut cam = dt_inv * motion * cfg.mount;
             cam.translation.vector *= cfg.camera_scale;
             if k > 0 {
-                let xi = Vector6::from_fn(|i, _| if i < 3 { nt.sample(&mut rng) } else { nr.sample(&mut rng) });
+                let xi = Vector6::from_fn(|i, _| {
+                    if i < 3 {
+                        nt.sample(&mut rng)
+                    } else {
+                        nr.sample(&mut rng)
+                    }
+                });
                 cam *= se3_exp(&xi);
             }
-            StampedPose { t: tau - cfg.time_offset_s, pose: optical_from_body_pose(&cam) }
+            StampedPose {
+                t: tau - cfg.time_offset_s,
+                pose: optical_from_body_pose(&cam),
+            }
         })
         .collect();
     Trajectory::new(poses).expect("increasing stamps")
@@ -149,5 +168,40 @@ pub fn camera_from_robot(robot: &Trajectory, cfg: &SynthConfig) -> Trajectory {
 pub fn synthesize(cfg: &SynthConfig) -> SynthDrive {
     let robot = robot_trajectory(cfg.path, cfg.duration_s, cfg.robot_rate_hz);
     let camera_optical = camera_from_robot(&robot, cfg);
-    SynthDrive { robot, camera_optical, mount: cfg.mount }
+    SynthDrive {
+        robot,
+        camera_optical,
+        mount: cfg.mount,
+    }
+}
+
+/// Back-projected depth of a floor (z = 0 in base_link) seen through `mount`, in the optical
+/// frame: `n` points 0.8–4 m ahead and ±1.5 m aside, with Gaussian depth noise along z, plus
+/// `clutter` points on a wall 3 m ahead (not floor).
+pub fn floor_points(
+    mount: &Pose3,
+    n: usize,
+    noise_m: f64,
+    clutter: usize,
+    seed: u64,
+) -> Vec<Vector3<f64>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let nz = Normal::new(0.0, noise_m.max(0.0)).expect("finite sigma");
+    let to_optical = body_from_optical().inverse();
+    let inv = mount.inverse();
+    let see = |p: Point3<f64>| to_optical * (inv * p).coords;
+    let mut pts: Vec<Vector3<f64>> = Vec::with_capacity(n + clutter);
+    for _ in 0..n {
+        let p = Point3::new(
+            rng.gen_range(0.8..4.0),
+            rng.gen_range(-1.5..1.5),
+            nz.sample(&mut rng),
+        );
+        pts.push(see(p));
+    }
+    for _ in 0..clutter {
+        let p = Point3::new(3.0, rng.gen_range(-1.0..1.0), rng.gen_range(0.1..2.0));
+        pts.push(see(p));
+    }
+    pts
 }

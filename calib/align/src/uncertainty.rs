@@ -29,14 +29,23 @@ pub fn covariance_std(r: &RefineResult) -> [f64; 7] {
 /// Each resample is solved by one Gauss–Newton step from the solution (a linearised
 /// bootstrap: the residuals and Jacobian are computed once, per-segment normal equations
 /// summed per resample), and each parameter's spread over the resamples is returned.
-pub fn bootstrap_segments(data: &RefineData, solution: &RefineResult, cfg: &UncertaintyConfig) -> Result<[f64; 7], AlignError> {
+pub fn bootstrap_segments(
+    data: &RefineData,
+    solution: &RefineResult,
+    cfg: &UncertaintyConfig,
+) -> Result<[f64; 7], AlignError> {
     let k = cfg.segments.max(2);
     let pair_t: Vec<f64> = data.pairs.iter().map(|&(i, _)| data.time_of(i)).collect();
-    let times = pair_t.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| (a.min(t), b.max(t)));
+    let times = pair_t
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| {
+            (a.min(t), b.max(t))
+        });
     let span = (times.1 - times.0).max(1e-9);
     let (r, j) = data.linearize(solution.params, &solution.weights)?;
     let n = j.ncols();
-    let mut normal: Vec<(DMatrix<f64>, DVector<f64>)> = vec![(DMatrix::zeros(n, n), DVector::zeros(n)); k];
+    let mut normal: Vec<(DMatrix<f64>, DVector<f64>)> =
+        vec![(DMatrix::zeros(n, n), DVector::zeros(n)); k];
     for (p, &t) in pair_t.iter().enumerate() {
         let s = (((t - times.0) / span * k as f64) as usize).min(k - 1);
         let jp = j.rows(6 * p, 6);
@@ -57,7 +66,10 @@ pub fn bootstrap_segments(data: &RefineData, solution: &RefineResult, cfg: &Unce
         }
     }
     if runs.len() < 2 {
-        return Err(AlignError::Degenerate { what: "bootstrap", reason: "too few resamples determine the parameters".into() });
+        return Err(AlignError::Degenerate {
+            what: "bootstrap",
+            reason: "too few resamples determine the parameters".into(),
+        });
     }
     let m = runs.len() as f64;
     let mut out = [0.0; 7];
@@ -71,7 +83,11 @@ pub fn bootstrap_segments(data: &RefineData, solution: &RefineResult, cfg: &Unce
 /// Both estimates combined: the larger spread of each parameter is reported.
 pub fn combine(covariance: [f64; 7], bootstrap: Option<[f64; 7]>) -> Uncertainty {
     let std = std::array::from_fn(|i| bootstrap.map_or(covariance[i], |b| b[i].max(covariance[i])));
-    Uncertainty { covariance, bootstrap, std }
+    Uncertainty {
+        covariance,
+        bootstrap,
+        std,
+    }
 }
 
 #[cfg(test)]
@@ -89,7 +105,13 @@ mod tests {
         let mut errors: Vec<f64> = Vec::new();
         let mut reported: Vec<f64> = Vec::new();
         for seed in 0..4 {
-            let d = synthesize(&SynthConfig { duration_s: 90.0, noise_translation_m: 0.01, noise_rotation_deg: 0.2, seed, ..SynthConfig::default() });
+            let d = synthesize(&SynthConfig {
+                duration_s: 90.0,
+                noise_translation_m: 0.01,
+                noise_rotation_deg: 0.2,
+                seed,
+                ..SynthConfig::default()
+            });
             let cam = optical_to_body(&d.camera_optical);
             let t: Vec<f64> = cam.poses().iter().map(|p| p.t).collect();
             let poses: Vec<_> = cam.poses().iter().map(|p| p.pose).collect();

@@ -5,13 +5,19 @@ use calib_align::{align, AlignConfig, CameraMount, HeightSource, Verdict};
 use calib_geom::{rpy_of, Pose3};
 
 fn config_for(d: &SynthDrive) -> AlignConfig {
-    AlignConfig { height_m: d.mount.translation.z, ..AlignConfig::default() }
+    AlignConfig {
+        height_m: d.mount.translation.z,
+        ..AlignConfig::default()
+    }
 }
 
 /// Translation error (m) and rotation error (deg) of a mount against the truth.
 fn errors(m: &CameraMount, truth: &Pose3) -> (f64, f64) {
     let p = m.pose().expect("every parameter determined");
-    ((p.translation.vector - truth.translation.vector).norm(), p.rotation.angle_to(&truth.rotation).to_degrees())
+    (
+        (p.translation.vector - truth.translation.vector).norm(),
+        p.rotation.angle_to(&truth.rotation).to_degrees(),
+    )
 }
 
 #[test]
@@ -26,11 +32,16 @@ fn noiseless_drive_gives_the_mount_to_a_millimetre_and_a_hundredth_of_a_degree()
     // The thesis path on the same data: exact clocks and scale, so it too lands close.
     let t = m.thesis.as_ref().unwrap();
     let tp = calib_geom::pose_from_xyz_rpy(t.xyz_m, t.rpy_deg.map(f64::to_radians));
-    assert!((tp.translation.vector - d.mount.translation.vector).norm() < 0.01, "{t:?}");
+    assert!(
+        (tp.translation.vector - d.mount.translation.vector).norm() < 0.01,
+        "{t:?}"
+    );
     assert!(t.pso.history.windows(2).all(|w| w[1] <= w[0]) && t.pso.history.len() == 150);
     // The quaternion agrees with the angles.
     let q = m.quaternion_xyzw.unwrap();
-    let rq = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[3], q[0], q[1], q[2]));
+    let rq = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+        q[3], q[0], q[1], q[2],
+    ));
     assert!(rq.angle_to(&d.mount.rotation).to_degrees() < 0.01);
 }
 
@@ -48,8 +59,16 @@ fn realistic_noise_offset_and_scale_stay_within_a_centimetre_and_a_fifth_of_a_de
         let m = align(&d.robot, &d.camera_optical, None, &config_for(&d)).unwrap();
         let (et, er) = errors(&m, &d.mount);
         assert!(et < 0.01 && er < 0.2, "seed {seed}: {et} m, {er}°");
-        assert!((m.time_offset_s.unwrap() - 0.02).abs() < 0.003, "seed {seed}: offset {:?}", m.time_offset_s);
-        assert!((m.scale.unwrap() - 1.0 / 1.01).abs() < 0.002, "seed {seed}: scale {:?}", m.scale);
+        assert!(
+            (m.time_offset_s.unwrap() - 0.02).abs() < 0.003,
+            "seed {seed}: offset {:?}",
+            m.time_offset_s
+        );
+        assert!(
+            (m.scale.unwrap() - 1.0 / 1.01).abs() < 0.002,
+            "seed {seed}: scale {:?}",
+            m.scale
+        );
         // The reported spread covers the error and is within the bar.
         let s = &m.stddev;
         let sxy = s.xyz_m[0].unwrap().hypot(s.xyz_m[1].unwrap());
@@ -57,10 +76,18 @@ fn realistic_noise_offset_and_scale_stay_within_a_centimetre_and_a_fifth_of_a_de
             let p = m.pose().unwrap();
             (p.translation.x - d.mount.translation.x).hypot(p.translation.y - d.mount.translation.y)
         };
-        assert!(exy < 5.0 * sxy && sxy < 0.01, "seed {seed}: error {exy} vs std {sxy}");
+        assert!(
+            exy < 5.0 * sxy && sxy < 0.01,
+            "seed {seed}: error {exy} vs std {sxy}"
+        );
         assert!(s.rpy_deg.iter().all(|r| r.unwrap() < 0.2));
         assert_eq!(m.verdict, Verdict::Ok, "seed {seed}: {}", m.reason);
-        eprintln!("seed {seed}: full {:.2} mm {:.3}°, thesis {:?}", et * 1e3, er, m.thesis.as_ref().map(|t| t.xyz_m));
+        eprintln!(
+            "seed {seed}: full {:.2} mm {:.3}°, thesis {:?}",
+            et * 1e3,
+            er,
+            m.thesis.as_ref().map(|t| t.xyz_m)
+        );
     }
 }
 
@@ -84,47 +111,168 @@ fn injected_clock_offsets_are_recovered_to_three_milliseconds() {
 
 #[test]
 fn degenerate_drives_are_refused_and_give_no_numbers_for_what_they_cannot_determine() {
-    let line = synthesize(&SynthConfig { path: DrivePath::Straight, duration_s: 30.0, ..SynthConfig::default() });
+    let line = synthesize(&SynthConfig {
+        path: DrivePath::Straight,
+        duration_s: 30.0,
+        ..SynthConfig::default()
+    });
     let m = align(&line.robot, &line.camera_optical, None, &config_for(&line)).unwrap();
     assert_eq!(m.verdict, Verdict::Refused);
     assert!(m.reason.starts_with("straight-line drive"), "{}", m.reason);
     assert!(m.xyz_m[0].is_none() && m.xyz_m[1].is_none() && m.rpy_deg.iter().all(Option::is_none));
     assert!(m.quaternion_xyzw.is_none() && m.time_offset_s.is_none());
-    assert!((m.scale.unwrap() - 1.0).abs() < 1e-9, "path lengths still give the scale");
+    assert!(
+        (m.scale.unwrap() - 1.0).abs() < 1e-9,
+        "path lengths still give the scale"
+    );
 
-    let spin = synthesize(&SynthConfig { path: DrivePath::Spin, duration_s: 30.0, time_offset_s: 0.04, ..SynthConfig::default() });
+    let spin = synthesize(&SynthConfig {
+        path: DrivePath::Spin,
+        duration_s: 30.0,
+        time_offset_s: 0.04,
+        ..SynthConfig::default()
+    });
     let m = align(&spin.robot, &spin.camera_optical, None, &config_for(&spin)).unwrap();
     assert_eq!(m.verdict, Verdict::Refused);
     assert!(m.reason.starts_with("turning on the spot"), "{}", m.reason);
     let names = m.refused_names();
-    assert!(["x", "y", "yaw", "scale"].iter().all(|p| names.contains(p)), "{names:?}");
+    assert!(
+        ["x", "y", "yaw", "scale"].iter().all(|p| names.contains(p)),
+        "{names:?}"
+    );
     assert!(m.xyz_m[0].is_none() && m.rpy_deg[2].is_none() && m.scale.is_none());
     // Roll and pitch still follow from the turning axis, the offset from the rotation speeds.
     let rpy = rpy_of(&spin.mount).map(f64::to_degrees);
-    assert!((m.rpy_deg[0].unwrap() - rpy[0]).abs() < 1e-6 && (m.rpy_deg[1].unwrap() - rpy[1]).abs() < 1e-6);
+    assert!(
+        (m.rpy_deg[0].unwrap() - rpy[0]).abs() < 1e-6
+            && (m.rpy_deg[1].unwrap() - rpy[1]).abs() < 1e-6
+    );
     assert!((m.time_offset_s.unwrap() - 0.04).abs() < 0.003);
 }
 
 #[test]
 fn a_one_way_circle_is_weak_not_ok() {
-    let d = synthesize(&SynthConfig { path: DrivePath::Circle, duration_s: 120.0, noise_translation_m: 0.005, noise_rotation_deg: 0.1, seed: 8, ..SynthConfig::default() });
+    let d = synthesize(&SynthConfig {
+        path: DrivePath::Circle,
+        duration_s: 120.0,
+        noise_translation_m: 0.005,
+        noise_rotation_deg: 0.1,
+        seed: 8,
+        ..SynthConfig::default()
+    });
     let m = align(&d.robot, &d.camera_optical, None, &config_for(&d)).unwrap();
     assert_eq!(m.verdict, Verdict::Weak);
-    assert!(m.reason.contains("turns in one direction only"), "{}", m.reason);
+    assert!(
+        m.reason.contains("turns in one direction only"),
+        "{}",
+        m.reason
+    );
 }
 
 #[test]
 fn bad_input_gets_a_clear_error() {
-    let d = synthesize(&SynthConfig { duration_s: 20.0, ..SynthConfig::default() });
+    let d = synthesize(&SynthConfig {
+        duration_s: 20.0,
+        ..SynthConfig::default()
+    });
     let mut p = d.camera_optical.poses().to_vec();
     p[12].pose.translation.y = f64::INFINITY;
     let bad = calib_geom::Trajectory::new(p).unwrap();
     let e = align(&d.robot, &bad, None, &AlignConfig::default()).unwrap_err();
-    assert_eq!(e.to_string(), "camera trajectory: non-finite value at index 12");
+    assert_eq!(
+        e.to_string(),
+        "camera trajectory: non-finite value at index 12"
+    );
     let late = d.camera_optical.map(|p| *p);
-    let shifted = calib_geom::Trajectory::new(late.poses().iter().map(|s| calib_geom::StampedPose { t: s.t + 1e4, pose: s.pose }).collect()).unwrap();
+    let shifted = calib_geom::Trajectory::new(
+        late.poses()
+            .iter()
+            .map(|s| calib_geom::StampedPose {
+                t: s.t + 1e4,
+                pose: s.pose,
+            })
+            .collect(),
+    )
+    .unwrap();
     let e = align(&d.robot, &shifted, None, &AlignConfig::default()).unwrap_err();
     assert!(e.to_string().contains("only 0 poses overlap"), "{e}");
     let e = AlignConfig::from_toml("[pso]\nswarm_size = 1\n").unwrap_err();
     assert!(e.to_string().contains("pso.swarm_size"), "{e}");
+}
+
+#[test]
+fn floor_points_give_height_roll_and_pitch() {
+    let d = synthesize(&SynthConfig {
+        noise_translation_m: 0.01,
+        noise_rotation_deg: 0.2,
+        seed: 9,
+        ..SynthConfig::default()
+    });
+    let floor = calib_align::synth::floor_points(&d.mount, 20_000, 0.005, 3000, 10);
+    // The configured height is 10 cm off: the floor must win.
+    let cfg = AlignConfig {
+        height_m: d.mount.translation.z + 0.1,
+        ..AlignConfig::default()
+    };
+    let m = align(&d.robot, &d.camera_optical, Some(&floor), &cfg).unwrap();
+    assert_eq!(m.height_source, HeightSource::Floor);
+    assert!(
+        (m.xyz_m[2].unwrap() - d.mount.translation.z).abs() < 1e-3,
+        "{:?}",
+        m.xyz_m
+    );
+    let (et, er) = errors(&m, &d.mount);
+    assert!(et < 0.01 && er < 0.2, "{et} m, {er}°");
+    assert!(
+        m.stddev.xyz_m[2].unwrap() < 1e-3 && m.verdict == Verdict::Ok,
+        "{:?} {}",
+        m.stddev,
+        m.reason
+    );
+}
+
+#[test]
+fn the_result_round_trips_through_json_with_the_documented_field_names() {
+    let d = synthesize(&SynthConfig {
+        duration_s: 90.0,
+        ..SynthConfig::default()
+    });
+    let m = align(&d.robot, &d.camera_optical, None, &config_for(&d)).unwrap();
+    let json = serde_json::to_value(&m).unwrap();
+    for key in [
+        "xyz_m",
+        "rpy_deg",
+        "quaternion_xyzw",
+        "stddev",
+        "time_offset_s",
+        "scale",
+        "height_source",
+        "verdict",
+        "reason",
+        "thesis",
+    ] {
+        assert!(json.get(key).is_some(), "{key} missing");
+    }
+    assert_eq!(json["height_source"], "config");
+    assert_eq!(json["verdict"], "ok");
+    assert_eq!(
+        json["thesis"]["pso"]["history"].as_array().unwrap().len(),
+        150
+    );
+    let back: CameraMount = serde_json::from_value(json).unwrap();
+    assert_eq!(back.xyz_m, m.xyz_m);
+    // Configuration from TOML: a subset of fields, the rest defaults.
+    let cfg = AlignConfig::from_toml(
+        "height_m = 0.9\n[pso]\nswarm_size = 20\n[refine]\nestimate_scale = false\n",
+    )
+    .unwrap();
+    assert_eq!(
+        (
+            cfg.height_m,
+            cfg.pso.swarm_size,
+            cfg.pso.iterations,
+            cfg.refine.estimate_scale
+        ),
+        (0.9, 20, 150, false)
+    );
 }
