@@ -1,0 +1,281 @@
+//! Camera models: pinhole with plumb_bob distortion, and the two RGB-D devices (Kinect v2,
+//! Xtion PRO LIVE) with their imagers' intrinsics, the offset between depth and color imagers,
+//! and their depth error models.
+
+use calib_geom::Pose3;
+use calib_tape::msg::{CameraInfo, Header};
+use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// Which device a camera is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DeviceModel {
+    /// Microsoft Kinect v2: 1920×1080 JPEG color, 512×424 time-of-flight depth.
+    #[default]
+    Kinect2,
+    /// ASUS Xtion PRO LIVE: 640×480 rgb8 color, 640×480 structured-light depth.
+    Xtion,
+}
+
+impl DeviceModel {
+    /// The model's name as written in the tape's device list.
+    pub fn label(&self) -> &'static str {
+        match self {
+            DeviceModel::Kinect2 => "Kinect v2",
+            DeviceModel::Xtion => "Xtion PRO LIVE",
+        }
+    }
+}
+
+/// Pinhole intrinsics with plumb_bob distortion (k1, k2, p1, p2, k3); pixel centres at integers.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Intrinsics {
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+    /// Focal length in x, pixels.
+    pub fx: f64,
+    /// Focal length in y, pixels.
+    pub fy: f64,
+    /// Principal point x, pixels.
+    pub cx: f64,
+    /// Principal point y, pixels.
+    pub cy: f64,
+    /// k1, k2, p1, p2, k3.
+    pub dist: [f64; 5],
+}
+
+impl Intrinsics {
+    /// Applies the distortion to normalized coordinates.
+    pub fn distort(&self, x: f64, y: f64) -> (f64, f64) {
+        let [k1, k2, p1, p2, k3] = self.dist;
+        let r2 = x * x + y * y;
+        let radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+        (x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x), y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y)
+    }
+
+    /// The pixel where a point in the optical frame appears (`None` behind the camera).
+    pub fn project(&self, p: &Vector3<f64>) -> Option<(f64, f64)> {
+        if p.z <= 1e-9 {
+            return None;
+        }
+        let (x, y) = self.distort(p.x / p.z, p.y / p.z);
+        Some((self.fx * x + self.cx, self.fy * y + self.cy))
+    }
+
+    /// Normalized (undistorted) coordinates of pixel (`u`, `v`), by fixed-point iteration.
+    pub fn undistort(&self, u: f64, v: f64) -> (f64, f64) {
+        let (xd, yd) = ((u - self.cx) / self.fx, (v - self.cy) / self.fy);
+        let (mut x, mut y) = (xd, yd);
+        for _ in 0..50 {
+            let (dx, dy) = self.distort(x, y);
+            x += xd - dx;
+            y += yd - dy;
+        }
+        (x, y)
+    }
+
+    /// The ray `(x, y, 1)` in the optical frame of every pixel, row-major: a point at depth z along
+    /// it is `z · ray`.
+    pub fn rays(&self) -> Vec<Vector3<f64>> {
+        let mut out = Vec::with_capacity((self.width * self.height) as usize);
+        for v in 0..self.height {
+            for u in 0..self.width {
+                let (x, y) = self.undistort(u as f64, v as f64);
+                out.push(Vector3::new(x, y, 1.0));
+            }
+        }
+        out
+    }
+
+    /// The same camera at `scale` times the resolution.
+    pub fn scaled(&self, scale: f64) -> Intrinsics {
+        Intrinsics {
+            width: ((self.width as f64 * scale).round() as u32).max(1),
+            height: ((self.height as f64 * scale).round() as u32).max(1),
+            fx: self.fx * scale,
+            fy: self.fy * scale,
+            cx: (self.cx + 0.5) * scale - 0.5,
+            cy: (self.cy + 0.5) * scale - 0.5,
+            dist: self.dist,
+        }
+    }
+
+    /// The `sensor_msgs/CameraInfo` of this imager.
+    pub fn camera_info(&self, header: Header) -> CameraInfo {
+        CameraInfo {
+            header,
+            height: self.height,
+            width: self.width,
+            distortion_model: "plumb_bob".into(),
+            d: self.dist.to_vec(),
+            k: [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0],
+            r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+            p: [self.fx, 0.0, self.cx, 0.0, 0.0, self.fy, self.cy, 0.0, 0.0, 0.0, 1.0, 0.0],
+            ..CameraInfo::default()
+        }
+    }
+}
+
+/// How a device's depth is wrong.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum DepthModel {
+    /// Time of flight (Kinect v2): noise on the radial distance growing mildly with range and
+    /// incidence, and flying pixels mixing foreground and background at depth edges.
+    TimeOfFlight {
+        /// Noise std at 0 m, metres.
+        std0: f64,
+        /// Extra std per metre of range.
+        std_per_m: f64,
+        /// Probability that a pixel on a depth edge becomes a flying pixel.
+        flying_rate: f64,
+        /// A depth jump larger than this (metres) between neighbours marks an edge.
+        edge_jump: f64,
+    },
+    /// Structured light (Xtion): disparity noise (so depth noise grows with the square of range),
+    /// disparity quantized to 1/`subpixel` pixel, holes where the projector is shadowed, at
+    /// grazing incidence, and at random.
+    StructuredLight {
+        /// Focal length (px) times projector baseline (m).
+        focal_baseline: f64,
+        /// Disparity noise std, pixels.
+        disparity_std: f64,
+        /// Disparity steps per pixel.
+        subpixel: f64,
+        /// The IR projector's position in the depth optical frame, metres.
+        projector: [f64; 3],
+        /// Largest incidence angle with a return, degrees.
+        max_incidence_deg: f64,
+        /// Probability of a random hole.
+        hole_rate: f64,
+    },
+}
+
+/// A device: both imagers, where they sit in `<cam>_link`, and their error models.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Device {
+    /// The model.
+    pub model: DeviceModel,
+    /// Color imager (after the color scale).
+    pub color: Intrinsics,
+    /// Depth imager.
+    pub depth: Intrinsics,
+    /// `<cam>_link` → color optical frame.
+    pub link_to_color: Pose3,
+    /// `<cam>_link` → depth optical frame.
+    pub link_to_depth: Pose3,
+    /// Depth errors.
+    pub depth_model: DepthModel,
+    /// Valid depth range, metres.
+    pub depth_range: (f64, f64),
+    /// Color published as JPEG (`CompressedImage`) rather than rgb8.
+    pub color_jpeg: bool,
+    /// Color sensor noise std, grey levels.
+    pub color_noise: f32,
+}
+
+/// The rotation from a body frame (x forward, y left, z up) to an optical frame (z forward,
+/// x right, y down): `p_body = R · p_optical`.
+pub fn optical_rotation() -> UnitQuaternion<f64> {
+    let m = Matrix3::new(0.0, 0.0, 1.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0);
+    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m))
+}
+
+fn optical_at(y_left: f64) -> Pose3 {
+    Pose3::from_parts(Translation3::new(0.0, y_left, 0.0), optical_rotation())
+}
+
+impl Device {
+    /// The device model with its color resolution scaled by `color_scale` and its depth noise
+    /// multiplied by `noise_scale`.
+    pub fn new(model: DeviceModel, color_scale: f64, noise_scale: f64) -> Device {
+        match model {
+            DeviceModel::Kinect2 => Device {
+                model,
+                color: Intrinsics { width: 1920, height: 1080, fx: 1056.0, fy: 1055.0, cx: 958.5, cy: 538.0, dist: [0.045, -0.048, 0.0006, -0.0004, 0.012] }
+                    .scaled(color_scale),
+                depth: Intrinsics { width: 512, height: 424, fx: 365.6, fy: 365.4, cx: 257.2, cy: 206.8, dist: [0.092, -0.272, 0.0, 0.0, 0.094] },
+                // The color camera sits 5.2 cm right of the IR camera (seen from behind).
+                link_to_color: optical_at(-0.052),
+                link_to_depth: optical_at(0.0),
+                depth_model: DepthModel::TimeOfFlight { std0: 0.0015 * noise_scale, std_per_m: 0.0012 * noise_scale, flying_rate: 0.6, edge_jump: 0.08 },
+                depth_range: (0.5, 4.5),
+                color_jpeg: true,
+                color_noise: 2.0,
+            },
+            DeviceModel::Xtion => Device {
+                model,
+                color: Intrinsics { width: 640, height: 480, fx: 538.0, fy: 537.0, cx: 318.9, cy: 241.2, dist: [0.035, -0.092, 0.0011, -0.0006, 0.0] }
+                    .scaled(color_scale),
+                depth: Intrinsics { width: 640, height: 480, fx: 570.3, fy: 570.3, cx: 319.5, cy: 239.5, dist: [-0.028, 0.061, 0.0, 0.0, 0.0] },
+                // IR camera 2 cm right of the link origin, color 2.5 cm further right, projector
+                // 7.5 cm left of the IR camera.
+                link_to_color: optical_at(-0.045),
+                link_to_depth: optical_at(-0.020),
+                depth_model: DepthModel::StructuredLight {
+                    focal_baseline: 570.3 * 0.075,
+                    disparity_std: 0.07 * noise_scale,
+                    subpixel: 8.0,
+                    projector: [-0.075, 0.0, 0.0],
+                    max_incidence_deg: 78.0,
+                    hole_rate: 0.003,
+                },
+                depth_range: (0.8, 3.5),
+                color_jpeg: false,
+                color_noise: 2.5,
+            },
+        }
+    }
+
+    /// Depth noise std (metres) the model predicts at depth `z` (for a surface facing the camera).
+    pub fn depth_std(&self, z: f64) -> f64 {
+        match self.depth_model {
+            DepthModel::TimeOfFlight { std0, std_per_m, .. } => std0 + std_per_m * z,
+            DepthModel::StructuredLight { focal_baseline, disparity_std, subpixel, .. } => {
+                // Noise plus the uniform quantization step, both in disparity, mapped to depth.
+                let d = (disparity_std.powi(2) + (1.0 / subpixel).powi(2) / 12.0).sqrt();
+                z * z * d / focal_baseline
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn undistort_inverts_projection() {
+        for m in [DeviceModel::Kinect2, DeviceModel::Xtion] {
+            let d = Device::new(m, 1.0, 1.0);
+            for k in [d.color, d.depth] {
+                for (u, v) in [(0.0, 0.0), (k.width as f64 - 1.0, 3.0), (k.cx, k.cy), (100.0, k.height as f64 - 1.0)] {
+                    let (x, y) = k.undistort(u, v);
+                    let (pu, pv) = k.project(&Vector3::new(x * 2.0, y * 2.0, 2.0)).unwrap();
+                    assert!((pu - u).abs() < 1e-6 && (pv - v).abs() < 1e-6, "{m:?} {u},{v} -> {pu},{pv}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn optical_frame_looks_along_the_body_x_axis() {
+        let r = optical_rotation();
+        assert!((r * Vector3::z() - Vector3::x()).norm() < 1e-12);
+        assert!((r * Vector3::x() + Vector3::y()).norm() < 1e-12);
+        assert!((r * Vector3::y() + Vector3::z()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn scaling_keeps_the_field_of_view() {
+        let k = Device::new(DeviceModel::Kinect2, 1.0, 1.0).color;
+        let s = k.scaled(0.25);
+        assert_eq!((s.width, s.height), (480, 270));
+        let p = Vector3::new(0.3, -0.2, 1.0);
+        let (u, v) = k.project(&p).unwrap();
+        let (us, vs) = s.project(&p).unwrap();
+        assert!(((u + 0.5) * 0.25 - 0.5 - us).abs() < 1e-9 && ((v + 0.5) * 0.25 - 0.5 - vs).abs() < 1e-9);
+    }
+}
