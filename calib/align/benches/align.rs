@@ -21,14 +21,24 @@ fn thesis_pose(m: &CameraMount) -> Pose3 {
 
 fn main() {
     let only = std::env::args().nth(1).filter(|a| !a.starts_with('-'));
-    let cases: [(&str, f64, f64, f64, f64); 3] = [
-        ("noiseless", 0.0, 0.0, 0.0, 1.0),
-        ("noise 1cm/0.2deg", 0.01, 0.2, 0.0, 1.0),
-        ("noise + 20ms + 1% scale", 0.01, 0.2, 0.02, 1.01),
+    // (name, noise m, noise deg, drift m, drift deg per pose, clock offset s, camera scale)
+    let cases: [(&str, f64, f64, f64, f64, f64, f64); 4] = [
+        ("noiseless", 0.0, 0.0, 0.0, 0.0, 0.0, 1.0),
+        ("noise 1cm/0.2deg", 0.01, 0.2, 0.0, 0.0, 0.0, 1.0),
+        ("noise + 20ms + 1% scale", 0.01, 0.2, 0.0, 0.0, 0.02, 1.01),
+        (
+            "noise + 20ms + 1% + drift 1mm/0.01deg",
+            0.01,
+            0.2,
+            0.001,
+            0.01,
+            0.02,
+            1.01,
+        ),
     ];
     println!("| drive | camera Hz | seed | time per camera (s) | thesis error (mm, deg) | full error (mm, deg) | offset error (ms) | verdict |");
     println!("|---|---|---|---|---|---|---|---|");
-    for (name, nt, nr, dt, scale) in cases {
+    for (name, nt, nr, drt, drr, dt, scale) in cases {
         if only.as_deref().is_some_and(|o| !name.contains(o)) {
             continue;
         }
@@ -39,6 +49,8 @@ fn main() {
                     camera_rate_hz: rate,
                     noise_translation_m: nt,
                     noise_rotation_deg: nr,
+                    drift_translation_m: drt,
+                    drift_rotation_deg: drr,
                     time_offset_s: dt,
                     camera_scale: scale,
                     seed,

@@ -288,7 +288,8 @@ impl AlignConfig {
                 "must be positive with at least one iteration",
             );
         }
-        if self.refine.pair_gaps_s.is_empty() || self.refine.pair_gaps_s.iter().any(|g| !positive(*g))
+        if self.refine.pair_gaps_s.is_empty()
+            || self.refine.pair_gaps_s.iter().any(|g| !positive(*g))
         {
             return bad("refine.pair_gaps_s", "needs at least one positive gap");
         }

@@ -28,7 +28,7 @@ pub enum DrivePath {
 }
 
 /// How to synthesise a drive. Defaults: 180 s figure eight, robot 10 Hz, camera 30 Hz,
-/// the [`default_mount`], no noise, scale 1, no clock offset.
+/// the [`default_mount`], no noise or drift, scale 1, no clock offset.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SynthConfig {
     /// The drive's shape.
@@ -45,6 +45,10 @@ pub struct SynthConfig {
     pub noise_translation_m: f64,
     /// Per-pose camera noise, degrees (standard deviation per axis).
     pub noise_rotation_deg: f64,
+    /// Random-walk drift of the camera trajectory per pose, metres (standard deviation per axis).
+    pub drift_translation_m: f64,
+    /// Random-walk drift of the camera trajectory per pose, degrees (standard deviation per axis).
+    pub drift_rotation_deg: f64,
     /// Camera translations are this factor times the true ones.
     pub camera_scale: f64,
     /// Robot clock minus camera clock: the camera stamps its poses this much early, seconds.
@@ -63,6 +67,8 @@ impl Default for SynthConfig {
             mount: default_mount(),
             noise_translation_m: 0.0,
             noise_rotation_deg: 0.0,
+            drift_translation_m: 0.0,
+            drift_rotation_deg: 0.0,
             camera_scale: 1.0,
             time_offset_s: 0.0,
             seed: 0,
@@ -134,8 +140,19 @@ pub fn robot_trajectory(path: DrivePath, duration_s: f64, rate_hz: f64) -> Traje
 pub fn camera_from_robot(robot: &Trajectory, cfg: &SynthConfig) -> Trajectory {
     let (t0, t1) = robot.span().expect("non-empty robot trajectory");
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-    let nt = Normal::new(0.0, cfg.noise_translation_m.max(0.0)).expect("finite sigma");
-    let nr = Normal::new(0.0, cfg.noise_rotation_deg.max(0.0).to_radians()).expect("finite sigma");
+    let mut twist = |sigma_t: f64, sigma_r_deg: f64| {
+        let nt = Normal::new(0.0, sigma_t.max(0.0)).expect("finite sigma");
+        let nr = Normal::new(0.0, sigma_r_deg.max(0.0).to_radians()).expect("finite sigma");
+        let xi = Vector6::from_fn(|i, _| {
+            if i < 3 {
+                nt.sample(&mut rng)
+            } else {
+                nr.sample(&mut rng)
+            }
+        });
+        se3_exp(&xi)
+    };
+    let mut drift = Pose3::identity();
     let first = robot.pose_at(t0 + 0.5).expect("inside span");
     let dt_inv = cfg.mount.inverse();
     let n = ((t1 - t0 - 1.0) * cfg.camera_rate_hz).floor() as usize;
@@ -146,14 +163,8 @@ pub fn camera_from_robot(robot: &Trajectory, cfg: &SynthConfig) -> Trajectory {
             let mut cam = dt_inv * motion * cfg.mount;
             cam.translation.vector *= cfg.camera_scale;
             if k > 0 {
-                let xi = Vector6::from_fn(|i, _| {
-                    if i < 3 {
-                        nt.sample(&mut rng)
-                    } else {
-                        nr.sample(&mut rng)
-                    }
-                });
-                cam *= se3_exp(&xi);
+                drift *= twist(cfg.drift_translation_m, cfg.drift_rotation_deg);
+                cam = drift * cam * twist(cfg.noise_translation_m, cfg.noise_rotation_deg);
             }
             StampedPose {
                 t: tau - cfg.time_offset_s,

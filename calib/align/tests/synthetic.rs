@@ -276,3 +276,21 @@ fn the_result_round_trips_through_json_with_the_documented_field_names() {
         (0.9, 20, 150, false)
     );
 }
+
+#[test]
+fn slam_drift_on_top_of_noise_offset_and_scale_stays_within_the_bar() {
+    let d = synthesize(&SynthConfig {
+        noise_translation_m: 0.01,
+        noise_rotation_deg: 0.2,
+        drift_translation_m: 0.001,
+        drift_rotation_deg: 0.01,
+        time_offset_s: 0.02,
+        camera_scale: 1.01,
+        seed: 12,
+        ..SynthConfig::default()
+    });
+    let m = align(&d.robot, &d.camera_optical, None, &config_for(&d)).unwrap();
+    let (et, er) = errors(&m, &d.mount);
+    assert!(et < 0.01 && er < 0.2, "{et} m, {er}°");
+    assert!((m.time_offset_s.unwrap() - 0.02).abs() < 0.003);
+}
