@@ -1,1 +1,27 @@
-//! calib-vslam
+//! calib-vslam: an ORB-SLAM2-style RGB-D SLAM giving each camera's own trajectory.
+//!
+//! Frames come in as plain [`RgbdFrame`] structs (RGB8 color, depth in metres registered to the
+//! color camera, pinhole intrinsics), so the core does not depend on the tape format.
+//! [`Slam::track`] takes one frame at a time; [`output`] writes keyframes.tum, frames.tum and
+//! tracking.json.
+
+pub mod dataset;
+mod error;
+pub mod frame;
+pub mod keyframe;
+pub mod local_ba;
+pub mod local_mapping;
+pub mod map;
+pub mod matcher;
+pub mod orb;
+pub mod output;
+pub mod pnp;
+pub mod pose_opt;
+pub mod relative;
+pub mod slam;
+pub mod tracking;
+
+pub use error::{Result, VslamError};
+pub use frame::{Frame, FrameConfig, Intrinsics, RgbdFrame};
+pub use orb::OrbConfig;
+pub use slam::{FrameRecord, Slam, SlamConfig, TrackState};

@@ -1,0 +1,223 @@
+//! Readers for the RGB-D folders used in tests and benchmarks: Microsoft 7-Scenes sequences,
+//! the NYU dining frames and the TUM pair (color PNG/JPEG, 16-bit depth PNG/PGM, poses).
+
+use crate::frame::{Intrinsics, RgbdFrame};
+use crate::{Result, VslamError};
+use calib_geom::Pose3;
+use nalgebra::{Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion};
+use std::path::{Path, PathBuf};
+
+/// Reads an 8-bit color image (any format the `image` crate decodes) as RGB8.
+pub fn read_color(path: &Path) -> Result<(u32, u32, Vec<u8>)> {
+    let img = image::open(path).map_err(|e| VslamError::Image {
+        path: path.into(),
+        msg: e.to_string(),
+    })?;
+    let rgb = img.to_rgb8();
+    Ok((rgb.width(), rgb.height(), rgb.into_raw()))
+}
+
+/// Reads a 16-bit depth image (PNG or PGM) as metres, `units_per_m` raw units per metre; 0 stays 0.
+pub fn read_depth(path: &Path, units_per_m: f32) -> Result<(u32, u32, Vec<f32>)> {
+    let img = image::open(path).map_err(|e| VslamError::Image {
+        path: path.into(),
+        msg: e.to_string(),
+    })?;
+    let image::DynamicImage::ImageLuma16(d) = img else {
+        return Err(VslamError::Image {
+            path: path.into(),
+            msg: format!("depth must be 16-bit single channel, got {:?}", img.color()),
+        });
+    };
+    let (w, h) = d.dimensions();
+    Ok((
+        w,
+        h,
+        d.into_raw()
+            .into_iter()
+            .map(|z| z as f32 / units_per_m)
+            .collect(),
+    ))
+}
+
+/// Assembles a frame from a color and a depth file, checking that their sizes agree.
+pub fn read_frame(
+    color: &Path,
+    depth: &Path,
+    units_per_m: f32,
+    k: Intrinsics,
+    stamp: f64,
+) -> Result<RgbdFrame> {
+    let (w, h, rgb) = read_color(color)?;
+    let (dw, dh, depth_m) = read_depth(depth, units_per_m)?;
+    if (w, h) != (dw, dh) {
+        return Err(VslamError::Image {
+            path: depth.into(),
+            msg: format!(
+                "depth is {dw}x{dh} but color {} is {w}x{h}",
+                color.display()
+            ),
+        });
+    }
+    Ok(RgbdFrame {
+        stamp,
+        width: w,
+        height: h,
+        color: rgb,
+        depth_m,
+        intrinsics: k,
+    })
+}
+
+fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|source| VslamError::Io {
+        path: path.into(),
+        source,
+    })
+}
+
+/// Parses whitespace-separated numbers of one file, naming file and line on error.
+fn numbers(path: &Path) -> Result<Vec<Vec<f64>>> {
+    let text = read_text(path)?;
+    let mut rows = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        if line.trim().is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let row: std::result::Result<Vec<f64>, _> =
+            line.split_whitespace().map(str::parse).collect();
+        rows.push(row.map_err(|e| VslamError::Parse {
+            path: path.into(),
+            line: i + 1,
+            msg: e.to_string(),
+        })?);
+    }
+    Ok(rows)
+}
+
+/// A 4×4 row-major homogeneous matrix file as a rigid pose (rotation re-orthonormalised).
+pub fn read_matrix_pose(path: &Path) -> Result<Pose3> {
+    let rows = numbers(path)?;
+    if rows.len() < 3 || rows.iter().take(3).any(|r| r.len() != 4) {
+        return Err(VslamError::Parse {
+            path: path.into(),
+            line: 1,
+            msg: "expected a 4x4 matrix".into(),
+        });
+    }
+    let m = Matrix3::from_fn(|r, c| rows[r][c]);
+    let rot = Rotation3::from_matrix_eps(&m, 1e-9, 100, Rotation3::identity());
+    Ok(Pose3::from_parts(
+        Translation3::new(rows[0][3], rows[1][3], rows[2][3]),
+        UnitQuaternion::from_rotation_matrix(&rot),
+    ))
+}
+
+/// A Microsoft 7-Scenes sequence folder (`frame-NNNNNN.{color.jpg,depth.png,pose.txt}`).
+#[derive(Debug, Clone)]
+pub struct SevenScenes {
+    dir: PathBuf,
+    /// Intrinsics (the dataset's: fx = fy = 585, cx 320, cy 240).
+    pub k: Intrinsics,
+    /// Number of frames found.
+    pub len: usize,
+}
+
+impl SevenScenes {
+    /// Opens the folder and counts its frames.
+    pub fn open(dir: &Path) -> Result<SevenScenes> {
+        let entries = std::fs::read_dir(dir).map_err(|source| VslamError::Io {
+            path: dir.into(),
+            source,
+        })?;
+        let len = entries
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".color.jpg"))
+            .count();
+        let k = Intrinsics {
+            fx: 585.0,
+            fy: 585.0,
+            cx: 320.0,
+            cy: 240.0,
+        };
+        Ok(SevenScenes {
+            dir: dir.into(),
+            k,
+            len,
+        })
+    }
+
+    fn path(&self, i: usize, suffix: &str) -> PathBuf {
+        self.dir.join(format!("frame-{i:06}.{suffix}"))
+    }
+
+    /// Frame `i` (stamp i/30 s; depth in millimetres).
+    pub fn frame(&self, i: usize) -> Result<RgbdFrame> {
+        read_frame(
+            &self.path(i, "color.jpg"),
+            &self.path(i, "depth.png"),
+            1000.0,
+            self.k,
+            i as f64 / 30.0,
+        )
+    }
+
+    /// Reference camera-to-world pose of frame `i`.
+    pub fn pose(&self, i: usize) -> Result<Pose3> {
+        read_matrix_pose(&self.path(i, "pose.txt"))
+    }
+}
+
+/// The five NYU dining frames with their camera-to-world poses (`pose.txt`: x y z qx qy qz qw).
+pub fn load_nyu_dining(dir: &Path) -> Result<Vec<(RgbdFrame, Pose3)>> {
+    let k = Intrinsics {
+        fx: 518.0,
+        fy: 519.0,
+        cx: 325.5,
+        cy: 253.5,
+    };
+    let pose_file = dir.join("pose.txt");
+    let rows = numbers(&pose_file)?;
+    let mut out = Vec::new();
+    for (i, r) in rows.iter().enumerate() {
+        if r.len() != 7 {
+            return Err(VslamError::Parse {
+                path: pose_file,
+                line: i + 1,
+                msg: format!("expected 7 numbers, got {}", r.len()),
+            });
+        }
+        let q = UnitQuaternion::from_quaternion(Quaternion::new(r[6], r[3], r[4], r[5]));
+        let pose = Pose3::from_parts(Translation3::new(r[0], r[1], r[2]), q);
+        let n = i + 1;
+        let f = read_frame(
+            &dir.join(format!("color_{n}.png")),
+            &dir.join(format!("depth_{n}.pgm")),
+            1000.0,
+            k,
+            i as f64,
+        )?;
+        out.push((f, pose));
+    }
+    Ok(out)
+}
+
+/// The two TUM freiburg2 frames of `pair-2` (depth 5000 units per metre).
+pub fn load_pair(dir: &Path) -> Result<[RgbdFrame; 2]> {
+    let k = Intrinsics {
+        fx: 520.9,
+        fy: 521.0,
+        cx: 325.1,
+        cy: 249.7,
+    };
+    let f = |n: usize| {
+        read_frame(
+            &dir.join(format!("{n}.png")),
+            &dir.join(format!("{n}_depth.png")),
+            5000.0,
+            k,
+            n as f64,
+        )
+    };
+    Ok([f(1)?, f(2)?])
+}

@@ -1,0 +1,299 @@
+//! The SLAM system: [`Slam::track`] runs tracking, keyframe insertion, local mapping and loop
+//! closing for one frame, synchronously (deterministic where ORB-SLAM uses threads).
+
+use crate::frame::{Frame, FrameConfig, RgbdFrame};
+use crate::keyframe::KfId;
+use crate::local_mapping::{self, MappingConfig};
+use crate::map::Map;
+use crate::output::LoopRecord;
+use crate::tracking::{self, Current, LastFrame, TrackingConfig};
+use crate::Result;
+use calib_geom::Pose3;
+
+/// All options of the SLAM, with documented defaults.
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct SlamConfig {
+    /// Feature extraction and depth.
+    pub frame: FrameConfig,
+    /// Tracking thresholds.
+    pub tracking: TrackingConfig,
+    /// Keyframe decisions, culling and local bundle adjustment.
+    pub mapping: MappingConfig,
+}
+
+/// Tracking outcome of one frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TrackState {
+    /// No map yet: too few keypoints with depth to start.
+    Uninitialized,
+    /// Tracked.
+    Ok,
+    /// Not tracked: no pose is given for this frame.
+    Lost,
+    /// Tracked again by relocalization after being lost.
+    Relocalized,
+}
+
+/// What happened to one frame, as written to tracking.json.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct FrameRecord {
+    /// Index in the input sequence.
+    pub index: usize,
+    /// Capture time, seconds.
+    pub stamp: f64,
+    /// Tracking state.
+    pub state: TrackState,
+    /// Keypoints extracted.
+    pub features: usize,
+    /// Keypoints with valid depth.
+    pub with_depth: usize,
+    /// Map-point inliers after local-map tracking.
+    pub inliers: usize,
+    /// Keyframe created from this frame, if any.
+    pub keyframe: Option<KfId>,
+    /// Pose relative to a keyframe (`t_c_kf`), so loop corrections move the frame too.
+    #[serde(skip)]
+    pub relative: Option<(KfId, Pose3)>,
+}
+
+/// ORB-SLAM2-style RGB-D SLAM over a sequence of frames.
+#[derive(Debug, Clone)]
+pub struct Slam {
+    cfg: SlamConfig,
+    map: Map,
+    records: Vec<FrameRecord>,
+    last: Option<LastFrame>,
+    velocity: Option<Pose3>,
+    ref_kf: KfId,
+    lost: bool,
+    last_kf_frame: usize,
+    last_reloc_frame: Option<usize>,
+    loops: Vec<LoopRecord>,
+}
+
+impl Slam {
+    /// A SLAM with an empty map.
+    pub fn new(cfg: SlamConfig) -> Slam {
+        Slam {
+            cfg,
+            map: Map::default(),
+            records: Vec::new(),
+            last: None,
+            velocity: None,
+            ref_kf: 0,
+            lost: false,
+            last_kf_frame: 0,
+            last_reloc_frame: None,
+            loops: Vec::new(),
+        }
+    }
+
+    /// Tracks one frame and, when it makes a keyframe, maps with it.
+    pub fn track(&mut self, input: &RgbdFrame) -> Result<&FrameRecord> {
+        let index = self.records.len();
+        let frame = Frame::new(input, index, &self.cfg.frame)?;
+        let mut cur = Current::new(frame, Pose3::identity());
+        let (state, inliers) = if self.map.is_empty() {
+            self.initialize(&mut cur)
+        } else {
+            self.track_frame(&mut cur)?
+        };
+        let tracked = matches!(state, TrackState::Ok | TrackState::Relocalized);
+        let mut keyframe = None;
+        if tracked && !self.map.is_empty() && self.need_keyframe(&cur, inliers, index) {
+            let kf = self
+                .map
+                .add_keyframe(cur.frame.clone(), cur.t_cw, &cur.points);
+            local_mapping::run(&mut self.map, kf, &self.cfg.mapping);
+            (self.ref_kf, self.last_kf_frame, keyframe) = (kf, index, Some(kf));
+        } else if state == TrackState::Ok && self.map.kfs.len() == 1 && index == 0 {
+            keyframe = Some(0);
+        }
+        self.remember(cur, state, tracked);
+        let rec = FrameRecord {
+            index,
+            stamp: input.stamp,
+            state,
+            features: self.last_features(),
+            with_depth: self.last_with_depth(),
+            inliers,
+            keyframe,
+            relative: None,
+        };
+        self.records.push(rec);
+        self.set_relative(tracked);
+        Ok(self.records.last().expect("just pushed"))
+    }
+
+    /// Starts the map from a frame with enough depth points; the first keyframe is the origin.
+    fn initialize(&mut self, cur: &mut Current) -> (TrackState, usize) {
+        if cur.frame.n_with_depth() < self.cfg.mapping.min_init_points {
+            return (TrackState::Uninitialized, 0);
+        }
+        cur.t_cw = Pose3::identity();
+        let kf = self.map.add_keyframe(cur.frame.clone(), cur.t_cw, &[]);
+        cur.points = self.map.kfs[kf].points.clone();
+        (self.ref_kf, self.last_kf_frame) = (kf, cur.frame.index);
+        (TrackState::Ok, cur.points.iter().flatten().count())
+    }
+
+    /// Motion model, else reference keyframe, else relocalization; then the local map.
+    fn track_frame(&mut self, cur: &mut Current) -> Result<(TrackState, usize)> {
+        let cfg = &self.cfg.tracking;
+        let mut predicted = false;
+        if let (false, Some(last)) = (self.lost, &self.last) {
+            predicted = self
+                .velocity
+                .is_some_and(|v| tracking::track_with_motion_model(cur, last, &v, &self.map, cfg))
+                || tracking::track_reference_keyframe(cur, &last.t_cw, self.ref_kf, &self.map);
+        }
+        let relocalized = !predicted;
+        if relocalized && !tracking::relocalize(cur, &self.map, cfg)? {
+            return Ok((TrackState::Lost, 0));
+        }
+        let radius = if self.recently_relocalized(cur.frame.index) || relocalized {
+            5.0
+        } else {
+            cfg.local_radius
+        };
+        let inliers = tracking::track_local_map(cur, &mut self.map, cfg, radius);
+        let need = if relocalized || self.recently_relocalized(cur.frame.index) {
+            cfg.min_reloc_inliers
+        } else {
+            cfg.min_inliers
+        };
+        if inliers < need {
+            return Ok((TrackState::Lost, inliers));
+        }
+        if relocalized {
+            self.last_reloc_frame = Some(cur.frame.index);
+            return Ok((TrackState::Relocalized, inliers));
+        }
+        Ok((TrackState::Ok, inliers))
+    }
+
+    fn recently_relocalized(&self, index: usize) -> bool {
+        self.last_reloc_frame
+            .is_some_and(|r| index < r + self.cfg.mapping.max_frames)
+    }
+
+    /// ORB-SLAM2's keyframe decision (local mapping is always idle here).
+    fn need_keyframe(&self, cur: &Current, inliers: usize, index: usize) -> bool {
+        let m = &self.cfg.mapping;
+        let n_kfs = self.map.good_keyframes().count();
+        if self.recently_relocalized(index) && n_kfs > m.max_frames {
+            return false;
+        }
+        if index < self.last_kf_frame + m.min_frames {
+            return false;
+        }
+        let min_obs = if n_kfs <= 2 { 2 } else { 3 };
+        let rk = &self.map.kfs[self.ref_kf];
+        let ref_matches = rk
+            .points
+            .iter()
+            .flatten()
+            .filter(|&&p| self.map.points[p].obs.len() >= min_obs)
+            .count();
+        let (mut tracked_close, mut untracked_close) = (0, 0);
+        for i in 0..cur.frame.len() {
+            if cur.frame.depth[i] > 0.0 {
+                if cur.points[i].is_some() {
+                    tracked_close += 1;
+                } else {
+                    untracked_close += 1;
+                }
+            }
+        }
+        let need_close = tracked_close < 100 && untracked_close > 70;
+        let th_ref = if n_kfs < 2 { 0.4 } else { m.ref_ratio };
+        let c1 = index >= self.last_kf_frame + m.max_frames
+            || inliers < ref_matches / 4
+            || need_close
+            || m.min_frames == 0;
+        let c2 = ((inliers as f64) < th_ref * ref_matches as f64 || need_close) && inliers > 15;
+        c1 && c2
+    }
+
+    /// Keeps the tracked frame as the next frame's "last frame" and updates the motion model.
+    fn remember(&mut self, cur: Current, state: TrackState, tracked: bool) {
+        if state == TrackState::Uninitialized {
+            return;
+        }
+        if !tracked {
+            self.lost = true;
+            self.velocity = None;
+            self.last = None;
+            return;
+        }
+        self.lost = false;
+        self.velocity = self.last.as_ref().map(|l| cur.t_cw * l.t_cw.inverse());
+        self.last = Some(LastFrame {
+            frame: cur.frame,
+            t_cw: cur.t_cw,
+            points: cur.points,
+        });
+    }
+
+    fn last_features(&self) -> usize {
+        self.last.as_ref().map_or(0, |l| l.frame.len())
+    }
+
+    fn last_with_depth(&self) -> usize {
+        self.last.as_ref().map_or(0, |l| l.frame.n_with_depth())
+    }
+
+    /// Stores the newest record's pose relative to the reference keyframe.
+    fn set_relative(&mut self, tracked: bool) {
+        let (Some(last), true) = (&self.last, tracked) else {
+            return;
+        };
+        let kf = &self.map.kfs[self.ref_kf];
+        let rel = last.t_cw * kf.t_cw.inverse();
+        if let Some(r) = self.records.last_mut() {
+            r.relative = Some((self.ref_kf, rel));
+        }
+    }
+
+    /// The map.
+    pub fn map(&self) -> &Map {
+        &self.map
+    }
+
+    /// One record per frame tracked so far.
+    pub fn records(&self) -> &[FrameRecord] {
+        &self.records
+    }
+
+    /// Camera → world pose of every tracked frame (world = first keyframe), `(index, stamp, pose)`.
+    pub fn frame_poses(&self) -> Vec<(usize, f64, Pose3)> {
+        self.records
+            .iter()
+            .filter_map(|r| {
+                let (kf, rel) = r.relative?;
+                Some((
+                    r.index,
+                    r.stamp,
+                    (rel * self.map.keyframe_pose(kf)).inverse(),
+                ))
+            })
+            .collect()
+    }
+
+    /// Camera → world pose of every keyframe not culled, `(frame index, stamp, pose)`.
+    pub fn keyframe_poses(&self) -> Vec<(usize, f64, Pose3)> {
+        self.map
+            .kfs
+            .iter()
+            .filter(|k| !k.bad)
+            .map(|k| (k.frame.index, k.frame.stamp, k.t_wc()))
+            .collect()
+    }
+
+    /// Loop closures so far.
+    pub fn loop_closures(&self) -> &[LoopRecord] {
+        &self.loops
+    }
+}
