@@ -1,5 +1,6 @@
 //! The ROS 2 messages a tape holds, field for field as in ROS 2, serialized as CDR.
 
+mod build;
 mod defs;
 mod geometry;
 
