@@ -37,6 +37,16 @@ pub enum AlignError {
         /// What is wrong with it.
         reason: String,
     },
+    /// A line of a points file could not be parsed.
+    #[error("{file}:{line}: {reason}")]
+    Parse {
+        /// File (or `<string>`) the line came from.
+        file: String,
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong with the line.
+        reason: String,
+    },
     /// The least-squares solver failed.
     #[error("refinement solver: {0}")]
     Solver(String),

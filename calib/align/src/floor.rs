@@ -103,6 +103,35 @@ pub fn floor_from_points(
     })
 }
 
+/// Parses floor points, one `x y z` (metres, optical frame) per line; blank lines and lines
+/// starting with `#` are skipped. `file` names the source in errors.
+pub fn parse_points(text: &str, file: &str) -> Result<Vec<Vector3<f64>>, AlignError> {
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let err = |reason: String| AlignError::Parse {
+            file: file.to_string(),
+            line: i + 1,
+            reason,
+        };
+        let f: Vec<&str> = line.split_whitespace().collect();
+        if f.len() != 3 {
+            return Err(err(format!("expected 3 fields `x y z`, found {}", f.len())));
+        }
+        let mut v = [0.0; 3];
+        for (k, name) in ["x", "y", "z"].iter().enumerate() {
+            v[k] = f[k]
+                .parse()
+                .map_err(|_| err(format!("field {name}: `{}` is not a number", f[k])))?;
+        }
+        out.push(Vector3::from(v));
+    }
+    Ok(out)
+}
+
 /// Inverse-variance fusion of two estimates of the same quantity. A zero standard deviation
 /// wins outright; two infinite ones give their mean with infinite spread.
 pub fn fuse(a: Estimate, b: Estimate) -> Estimate {
@@ -152,6 +181,21 @@ mod tests {
         );
         assert!(f.height_m.std > 1e-5 && f.height_m.std < 1e-3);
         assert!((f.pitch.value - 0.25).abs() < 4.0 * f.pitch.std && f.pitch.std < 1e-3);
+    }
+
+    #[test]
+    fn points_files_parse_and_name_the_bad_field() {
+        let p = parse_points("# floor\n0 1 2.5\n\n-1e-3 0.5 3\n", "f.txt").unwrap();
+        assert_eq!(
+            p,
+            vec![Vector3::new(0.0, 1.0, 2.5), Vector3::new(-1e-3, 0.5, 3.0)]
+        );
+        let e = parse_points("0 1 2\n0 x 2\n", "f.txt").unwrap_err();
+        assert_eq!(e.to_string(), "f.txt:2: field y: `x` is not a number");
+        assert!(parse_points("1 2\n", "g")
+            .unwrap_err()
+            .to_string()
+            .starts_with("g:1: expected 3 fields"));
     }
 
     #[test]
