@@ -51,14 +51,22 @@ pub fn align(
     // Steps 3–6: trajectory plane, initial yaw, particle swarm, configured height.
     let thesis = thesis_path(&motion, cfg)?;
     // Past the thesis: closed-form planar hand-eye, robust refinement, floor, uncertainty.
+    // A closed form the drive cannot determine is reported, and the swarm starts the refinement.
     let closed = cfg
         .closed_form
-        .then(|| closed_form(&synced.t, &motion, &thesis.plane, cfg))
-        .transpose()?;
+        .then(|| closed_form(&synced.t, &motion, &thesis.plane, cfg));
     let refined = cfg
         .refine
         .enabled
-        .then(|| refined(robot, &camera, &thesis, closed.as_ref(), cfg))
+        .then(|| {
+            refined(
+                robot,
+                &camera,
+                &thesis,
+                closed.as_ref().and_then(|c| c.as_ref().ok()),
+                cfg,
+            )
+        })
         .transpose()?;
     let floor = floor_points
         .map(|p| floor::floor_from_points(p, &cfg.floor))
@@ -192,13 +200,17 @@ fn refined(
 /// Assembles the reported mount, fusing the floor and judging the result.
 fn report(
     thesis: &Thesis,
-    closed: Option<PlanarHandEye>,
+    closed: Option<Result<PlanarHandEye, AlignError>>,
     refined: Option<Refined>,
     floor: Option<FloorEstimate>,
     obs: Observability,
     cfg: &AlignConfig,
 ) -> CameraMount {
     let mut weak = obs.weak.clone();
+    if let Some(Err(e)) = &closed {
+        weak.push(e.to_string());
+    }
+    let closed = closed.and_then(Result::ok);
     let (xyz, rpy, quat) = pose_numbers(&thesis.mount);
     let thesis_result = ThesisResult {
         xyz_m: xyz,

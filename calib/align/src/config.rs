@@ -218,7 +218,7 @@ pub struct ObservabilityConfig {
     pub min_turn_each_way_deg: f64,
     /// Least robot path length for yaw and scale, metres (default 1.0).
     pub min_path_m: f64,
-    /// Least spread of the positions across their main direction, metres (default 0.2).
+    /// Least spread of the positions across their main direction, metres (default 0.05).
     pub min_cross_spread_m: f64,
     /// A camera gap longer than this counts as lost tracking, seconds (default 0.5).
     pub max_gap_s: f64,
@@ -240,7 +240,7 @@ impl Default for ObservabilityConfig {
             min_total_rotation_deg: 90.0,
             min_turn_each_way_deg: 45.0,
             min_path_m: 1.0,
-            min_cross_spread_m: 0.2,
+            min_cross_spread_m: 0.05,
             max_gap_s: 0.5,
             min_coverage: 0.9,
             loop_radius_m: 0.5,

@@ -161,13 +161,11 @@ pub fn assess(q: &DriveQuality, cfg: &ObservabilityConfig) -> Observability {
             "the robot hardly moved",
         );
     } else if !turned {
-        refuse(
-            &["x", "y"],
-            &format!(
-                "only {:.0}° of turning: the mount's x/y offset is not determined",
-                q.total_rotation_deg
-            ),
+        let reason = format!(
+            "only {:.0}° of turning: the mount's x/y offset is not determined, and its yaw trades off with it",
+            q.total_rotation_deg
         );
+        refuse(&["x", "y", "yaw"], &reason);
     }
     let mut weak = Vec::new();
     if q.left_turn_deg < cfg.min_turn_each_way_deg || q.right_turn_deg < cfg.min_turn_each_way_deg {

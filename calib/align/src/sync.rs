@@ -25,17 +25,6 @@ impl Synced {
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
     }
-
-    /// Every `step`-th pair (keeps the first), for thinning a fast camera.
-    pub fn thinned(&self, step: usize) -> Synced {
-        let step = step.max(1);
-        let pick = |v: &Vec<Pose3>| v.iter().step_by(step).copied().collect();
-        Synced {
-            t: self.t.iter().step_by(step).copied().collect(),
-            robot: pick(&self.robot),
-            camera: pick(&self.camera),
-        }
-    }
 }
 
 /// Pairs each camera pose with the robot pose at `t_camera + offset_s` (geodesic

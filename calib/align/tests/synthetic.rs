@@ -294,3 +294,26 @@ fn slam_drift_on_top_of_noise_offset_and_scale_stays_within_the_bar() {
     assert!(et < 0.01 && er < 0.2, "{et} m, {er}°");
     assert!((m.time_offset_s.unwrap() - 0.02).abs() < 0.003);
 }
+
+#[test]
+fn too_little_turning_refuses_x_y_and_yaw_but_keeps_roll_and_pitch() {
+    // An 80° arc: the drive spreads in two dimensions, but turns too little for the offset.
+    let d = synthesize(&SynthConfig {
+        path: DrivePath::Circle,
+        duration_s: 8.0,
+        ..SynthConfig::default()
+    });
+    let m = align(&d.robot, &d.camera_optical, None, &config_for(&d)).unwrap();
+    assert_eq!(m.verdict, Verdict::Weak);
+    assert_eq!(m.refused_names(), ["x", "y", "yaw"]);
+    assert!(m.rpy_deg[2].is_none() && m.quaternion_xyzw.is_none());
+    assert!(m.xyz_m[0].is_none() && m.xyz_m[1].is_none() && m.stddev.xyz_m[0].is_none());
+    let rpy = rpy_of(&d.mount).map(f64::to_degrees);
+    for i in 0..2 {
+        assert!(
+            (m.rpy_deg[i].unwrap() - rpy[i]).abs() < 0.01,
+            "{:?} vs {rpy:?}",
+            m.rpy_deg
+        );
+    }
+}
