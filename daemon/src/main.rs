@@ -1,1 +1,35 @@
-fn main() {}
+//! `calibctl`: the command line of calibd. Offline subcommands run in-process on tapes and
+//! files; each lives in `cmd/` and only parses, calls a library and prints.
+
+mod cmd;
+
+use clap::{Parser, Subcommand};
+
+/// calibd's command line: record, inspect and calibrate drive tapes.
+#[derive(Parser)]
+#[command(name = "calibctl", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Summarize a tape: topics, rates, gaps, frames, metadata, drive events.
+    Info(cmd::info::Args),
+    /// Import a public log or dataset to a tape.
+    Import(cmd::import::Args),
+    /// Trajectory metrics: ATE, RPE, the thesis's mean distance, reference points.
+    Eval(cmd::eval::Args),
+    /// A camera's mount from a robot trajectory and a camera trajectory (TUM files).
+    Align(cmd::align::Args),
+}
+
+fn main() -> anyhow::Result<()> {
+    match Cli::parse().command {
+        Command::Info(a) => cmd::info::run(a),
+        Command::Import(a) => cmd::import::run(a),
+        Command::Eval(a) => cmd::eval::run(a),
+        Command::Align(a) => cmd::align::run(a),
+    }
+}

@@ -9,6 +9,7 @@
 mod cdr;
 mod error;
 mod info;
+pub mod inspect;
 pub mod msg;
 mod qos;
 mod reader;

@@ -91,6 +91,7 @@ pub struct Tape {
     counts: BTreeMap<u16, u64>,
     metadata: Vec<(String, BTreeMap<String, String>)>,
     profile: String,
+    indexed: bool,
     truncated: Option<(u64, String)>,
 }
 
@@ -134,7 +135,7 @@ impl Tape {
                     let m = mcap::read::metadata(&bytes, idx).map_err(|e| corrupt(idx.offset, "metadata", e.to_string()))?;
                     metadata.push((m.name, m.metadata));
                 }
-                Tape { path: Arc::new(path.into()), bytes, summary, counts, metadata, profile, truncated: None }
+                Tape { path: Arc::new(path.into()), bytes, summary, counts, metadata, profile, indexed: true, truncated: None }
             }
             None => {
                 let s = recover::scan(&bytes).map_err(|(o, k, r)| corrupt(o, &k, r))?;
@@ -145,7 +146,7 @@ impl Tape {
                     ..Summary::default()
                 };
                 let truncated = s.truncated;
-                Tape { path: Arc::new(path.into()), bytes, summary, counts: s.counts, metadata: s.metadata, profile, truncated }
+                Tape { path: Arc::new(path.into()), bytes, summary, counts: s.counts, metadata: s.metadata, profile, indexed: false, truncated }
             }
         };
         Ok(tape)
@@ -160,6 +161,7 @@ impl Tape {
             counts: BTreeMap::new(),
             metadata: Vec::new(),
             profile: String::new(),
+            indexed: false,
             truncated: Some((mcap::MAGIC.len() as u64, reason)),
         }
     }
@@ -180,9 +182,9 @@ impl Tape {
         self.truncated.as_ref()
     }
 
-    /// True when the tape was read through its summary's index.
+    /// True when the tape is read through its summary's index, false when its records were scanned.
     pub fn indexed(&self) -> bool {
-        self.summary.stats.is_some() || self.truncated.is_none() && !self.summary.metadata_indexes.is_empty()
+        self.indexed
     }
 
     /// The topics, sorted by name.
@@ -242,6 +244,18 @@ impl Tape {
     /// Every message of one topic, decoded, with its log time (ns).
     pub fn read<M: RosMessage>(&self, topic: &str) -> Result<Vec<(u64, M)>, TapeError> {
         self.messages(&[topic])?.map(|m| m.and_then(|m| Ok((m.log_time, m.decode::<M>()?)))).collect()
+    }
+
+    /// The schema text of each topic (empty when a topic has no schema).
+    pub fn schema_texts(&self) -> BTreeMap<String, String> {
+        self.summary
+            .channels
+            .values()
+            .map(|c| {
+                let text = c.schema.as_ref().map(|s| String::from_utf8_lossy(&s.data).into_owned()).unwrap_or_default();
+                (c.topic.clone(), text)
+            })
+            .collect()
     }
 
     fn channel(&self, id: u16) -> Option<&Arc<Channel<'static>>> {

@@ -1,0 +1,6 @@
+//! One module per `calibctl` subcommand.
+
+pub mod align;
+pub mod eval;
+pub mod import;
+pub mod info;
