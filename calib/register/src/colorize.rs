@@ -124,3 +124,20 @@ pub fn overlay(color: &RgbImage, registered: &DepthImage, alpha: f32) -> RgbImag
     }
     out
 }
+
+/// Reads an 8-bit color image (PNG or JPEG), converted to RGB.
+pub fn load_rgb(path: &std::path::Path) -> Result<RgbImage> {
+    let img = image::open(path).map_err(|source| RegisterError::Image {
+        path: path.to_owned(),
+        source,
+    })?;
+    Ok(img.to_rgb8())
+}
+
+/// Writes an RGB image (format from the extension).
+pub fn save_rgb(img: &RgbImage, path: &std::path::Path) -> Result<()> {
+    img.save(path).map_err(|source| RegisterError::Image {
+        path: path.to_owned(),
+        source,
+    })
+}

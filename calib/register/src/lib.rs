@@ -22,7 +22,7 @@ mod xtion;
 pub mod yaml;
 
 pub use cloud::PointCloud;
-pub use colorize::{overlay, ColoredDepth, ColorizeConfig};
+pub use colorize::{load_rgb, overlay, save_rgb, ColoredDepth, ColorizeConfig};
 pub use depth::DepthImage;
 pub use error::{RegisterError, Result};
 pub use intrinsics::{Distortion, Intrinsics};
@@ -33,5 +33,5 @@ pub use kinect2::{
 pub use load::load_calibration;
 pub use lut::RayTable;
 pub use model::{DepthColorModel, DepthKind};
-pub use register::Registration;
+pub use register::{Registration, Targets};
 pub use xtion::{load_xtion, read_camera_info, Extrinsic, XtionConfig, OPENNI_HFOV, OPENNI_VFOV};

@@ -38,11 +38,15 @@ impl RayTable {
     }
 }
 
+/// The color index written for a depth pixel that lands nowhere.
+pub(crate) const NOWHERE: u32 = u32::MAX;
+
 /// Per-depth-pixel directions in the color frame and the color projection, in `f32`.
 #[derive(Clone, Debug)]
 pub(crate) struct ProjectionLut {
-    /// `R · ray` per depth pixel (NaN for invalid rays).
-    dirs: Vec<[f32; 3]>,
+    /// `R · ray` per depth pixel, as three planes (x, y, z) so the loop vectorizes; NaN for
+    /// invalid rays.
+    dirs: [Vec<f32>; 3],
     /// Depth-to-color translation, metres.
     t: [f32; 3],
     /// Depth shift, mm.
@@ -62,20 +66,22 @@ pub(crate) struct ProjectionLut {
 impl ProjectionLut {
     /// Builds the table for `model` from the depth camera's rays.
     pub(crate) fn new(model: &DepthColorModel, rays: &RayTable) -> Self {
-        let r = model.depth_to_color.rotation.to_rotation_matrix();
-        let m = r.matrix().map(|v| v as f32);
-        let dirs = rays
+        let m = model
+            .depth_to_color
+            .rotation
+            .to_rotation_matrix()
+            .matrix()
+            .map(|v| v as f32);
+        let rotated: Vec<_> = rays
             .xy
             .iter()
-            .map(|&[x, y]| {
-                let d = m * nalgebra::Vector3::new(x, y, 1.0);
-                [d.x, d.y, d.z]
-            })
+            .map(|&[x, y]| m * nalgebra::Vector3::new(x, y, 1.0))
             .collect();
+        let plane = |k: usize| rotated.iter().map(|d| d[k]).collect();
         let t = model.depth_to_color.translation.vector.map(|v| v as f32);
         let c = &model.color;
         ProjectionLut {
-            dirs,
+            dirs: [plane(0), plane(1), plane(2)],
             t: [t.x, t.y, t.z],
             shift_mm: model.depth_shift_mm as f32,
             k: [
@@ -91,40 +97,84 @@ impl ProjectionLut {
         }
     }
 
-    /// Where depth pixel `i` with `depth_mm` lands in the color image: the color pixel index
-    /// and the depth along the color camera's axis in mm; `None` for holes, points behind the
-    /// camera or outside the image (never wrapped to the opposite border).
-    #[inline(always)]
-    pub(crate) fn map(&self, i: usize, depth_mm: u16) -> Option<(u32, u16)> {
-        if depth_mm == 0 {
-            return None;
-        }
-        let z = (depth_mm as f32 + self.shift_mm) * 0.001;
-        let [ax, ay, az] = self.dirs[i];
-        let (qx, qy, qz) = (ax * z + self.t[0], ay * z + self.t[1], az * z + self.t[2]);
-        if !(z > 0.0 && qz > 0.0) {
-            return None;
-        }
-        let inv = 1.0 / qz;
-        let (x, y) = (qx * inv, qy * inv);
-        let r2 = x * x + y * y;
-        if r2 >= self.r2_max {
-            return None;
-        }
-        let [k1, k2, p1, p2, k3] = self.dist;
-        let kr = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-        let xy2 = 2.0 * x * y;
-        let xd = x * kr + p1 * xy2 + p2 * (r2 + 2.0 * x * x);
-        let yd = y * kr + p1 * (r2 + 2.0 * y * y) + p2 * xy2;
-        let u = self.k[0] * xd + self.k[2];
-        let v = self.k[1] * yd + self.k[3];
-        let zmm = qz * 1000.0 + 0.5;
-        let inside = u >= 0.0 && v >= 0.0 && u < self.size[0] && v < self.size[1];
-        if !(inside && (1.0..65535.5).contains(&zmm)) {
-            return None;
-        }
-        Some((v as u32 * self.stride + u as u32, zmm as u16))
+    /// Number of depth pixels covered.
+    pub(crate) fn len(&self) -> usize {
+        self.dirs[0].len()
     }
+
+    /// Projects the depth pixels `start..start + depth.len()`: for each, the color pixel index
+    /// it lands on ([`NOWHERE`] for holes, points behind the camera or outside the image —
+    /// never wrapped to the opposite border) and its depth along the color axis in mm.
+    /// Branch-free so that the compiler vectorizes it; on x86-64 CPUs with AVX2 a copy compiled
+    /// for AVX2 runs (8 lanes instead of 4; the same IEEE operations, so the same results).
+    pub(crate) fn map_run(&self, start: usize, depth: &[u16], idx: &mut [u32], zmm: &mut [u16]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { self.map_run_avx2(start, depth, idx, zmm) };
+        }
+        self.map_run_portable(start, depth, idx, zmm)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn map_run_avx2(&self, start: usize, depth: &[u16], idx: &mut [u32], zmm: &mut [u16]) {
+        self.map_run_portable(start, depth, idx, zmm)
+    }
+
+    #[inline(always)]
+    fn map_run_portable(&self, start: usize, depth: &[u16], idx: &mut [u32], zmm: &mut [u16]) {
+        let n = depth.len();
+        let [dx, dy, dz] = &self.dirs;
+        let (dx, dy, dz) = (
+            &dx[start..start + n],
+            &dy[start..start + n],
+            &dz[start..start + n],
+        );
+        let (idx, zmm) = (&mut idx[..n], &mut zmm[..n]);
+        let [k1, k2, p1, p2, k3] = self.dist;
+        for j in 0..n {
+            let z = (depth[j] as f32 + self.shift_mm) * 0.001;
+            let (qx, qy, qz) = (
+                dx[j] * z + self.t[0],
+                dy[j] * z + self.t[1],
+                dz[j] * z + self.t[2],
+            );
+            let inv = 1.0 / qz;
+            let (x, y) = (qx * inv, qy * inv);
+            let r2 = x * x + y * y;
+            let kr = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+            let xy2 = 2.0 * x * y;
+            let xd = x * kr + p1 * xy2 + p2 * (r2 + 2.0 * x * x);
+            let yd = y * kr + p1 * (r2 + 2.0 * y * y) + p2 * xy2;
+            let u = self.k[0] * xd + self.k[2];
+            let v = self.k[1] * yd + self.k[3];
+            let z_out = qz * 1000.0 + 0.5;
+            let ok = (depth[j] != 0)
+                & (z > 0.0)
+                & (qz > 0.0)
+                & (r2 < self.r2_max)
+                & (u >= 0.0)
+                & (v >= 0.0)
+                & (u < self.size[0])
+                & (v < self.size[1])
+                & (1.0..65535.5).contains(&z_out);
+            let pixel =
+                (to_int(v, self.size[1]) as u32) * self.stride + to_int(u, self.size[0]) as u32;
+            idx[j] = if ok { pixel } else { NOWHERE };
+            zmm[j] = to_int(z_out, 65535.0) as u16;
+        }
+    }
+}
+
+/// `x` truncated to an integer in `0..=hi` (NaN gives 0). Unlike `as`, whose saturating
+/// NaN-aware conversion the compiler scalarizes, this vectorizes.
+#[inline(always)]
+fn to_int(x: f32, hi: f32) -> i32 {
+    let c = x.max(0.0).min(hi);
+    // SAFETY: `max` maps NaN to 0.0, so `c` is finite and in 0..=hi, which fits in i32
+    // (hi is an image size or 65535).
+    unsafe { c.to_int_unchecked::<i32>() }
 }
 
 /// A squared normalized radius just beyond the farthest undistorted point of the image border.
@@ -145,4 +195,49 @@ fn border_radius2(cam: &Intrinsics) -> f32 {
         .map(|r| r.x * r.x + r.y * r.y)
         .fold(0.0, f64::max);
     (r2 * 1.1 * 1.1) as f32
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::intrinsics::{Distortion, Intrinsics};
+
+    #[test]
+    fn vectorized_and_portable_paths_agree_bitwise() {
+        let depth = Intrinsics {
+            dist: Distortion {
+                k1: 0.09,
+                k2: -0.27,
+                p1: 0.0,
+                p2: 0.0,
+                k3: 0.095,
+            },
+            ..Intrinsics::pinhole(512, 424, 365.0, 365.0, 256.0, 212.0)
+        };
+        let color = Intrinsics {
+            dist: Distortion {
+                k1: 0.05,
+                k2: -0.09,
+                p1: 0.001,
+                p2: -0.0005,
+                k3: 0.03,
+            },
+            ..Intrinsics::pinhole(1920, 1080, 1060.0, 1059.0, 955.0, 535.0)
+        };
+        let t = calib_geom::pose_from_xyz_rpy([-0.052, 0.001, -0.004], [0.004, -0.003, 0.007]);
+        let model = DepthColorModel::new(depth, color, t)
+            .unwrap()
+            .with_depth_shift(-23.7)
+            .unwrap();
+        let lut = ProjectionLut::new(&model, &RayTable::new(&model.depth));
+        // Every depth from 0 to 12 m in 7 mm steps, cycled over the image.
+        let d: Vec<u16> = (0..lut.len()).map(|i| ((i * 7) % 12_000) as u16).collect();
+        let n = d.len();
+        let (mut ia, mut za, mut ib, mut zb) = (vec![0; n], vec![0; n], vec![0; n], vec![0; n]);
+        lut.map_run(0, &d, &mut ia, &mut za);
+        lut.map_run_portable(0, &d, &mut ib, &mut zb);
+        assert_eq!(ia, ib);
+        assert_eq!(za, zb);
+        assert!(ia.iter().filter(|&&i| i != NOWHERE).count() > n / 2);
+    }
 }

@@ -8,7 +8,7 @@ use rayon::prelude::*;
 
 use crate::depth::DepthImage;
 use crate::error::Result;
-use crate::lut::{ProjectionLut, RayTable};
+use crate::lut::{ProjectionLut, RayTable, NOWHERE};
 use crate::model::DepthColorModel;
 
 /// A camera pair ready to register frames: the model and its precomputed tables.
@@ -19,8 +19,15 @@ pub struct Registration {
     lut: ProjectionLut,
 }
 
-/// Marks a depth pixel that lands nowhere in the parallel path's target list.
-const NOWHERE: u64 = u64::MAX;
+/// Depth pixels projected per batch before merging (fits in L1 with its outputs).
+const RUN: usize = 512;
+
+/// Scratch space of [`Registration::register_par_into`]: where each depth pixel lands.
+#[derive(Clone, Debug, Default)]
+pub struct Targets {
+    idx: Vec<u32>,
+    z: Vec<u16>,
+}
 
 impl Registration {
     /// Precomputes the tables of `model` (validated again here).
@@ -44,7 +51,12 @@ impl Registration {
 
     /// Where depth pixel `i` with `depth_mm` lands: color pixel index and color-frame depth (mm).
     pub fn map_pixel(&self, i: usize, depth_mm: u16) -> Option<(u32, u16)> {
-        self.lut.map(i, depth_mm)
+        if i >= self.lut.len() {
+            return None;
+        }
+        let (mut idx, mut z) = ([0u32], [0u16]);
+        self.lut.map_run(i, &[depth_mm], &mut idx, &mut z);
+        (idx[0] != NOWHERE).then_some((idx[0], z[0]))
     }
 
     /// An empty image of the color camera's size.
@@ -59,46 +71,44 @@ impl Registration {
         Ok(out)
     }
 
-    /// Registers `depth` into `out` (reused between frames), on the calling thread.
+    /// Registers `depth` into `out` (reused between frames), on the calling thread: projects
+    /// a run of pixels into a small buffer, then merges it into the z-buffer.
     pub fn register_into(&self, depth: &DepthImage, out: &mut DepthImage) -> Result<()> {
         self.check(depth, out)?;
         out.data.fill(0);
-        for (i, &d) in depth.data.iter().enumerate() {
-            if let Some((idx, z)) = self.lut.map(i, d) {
-                keep_nearest(&mut out.data[idx as usize], z);
-            }
+        let (mut idx, mut z) = ([0u32; RUN], [0u16; RUN]);
+        for (k, run) in depth.data.chunks(RUN).enumerate() {
+            self.lut.map_run(k * RUN, run, &mut idx, &mut z);
+            merge(&mut out.data, &idx[..run.len()], &z[..run.len()]);
         }
         Ok(())
     }
 
     /// Registers `depth` into `out` on the current rayon pool: the projection runs in parallel
-    /// over depth rows into a target list, and the z-buffer merge runs in depth-pixel order,
-    /// so the result is identical to [`Registration::register_into`] for any thread count.
+    /// over runs of depth pixels into `targets` (reused between frames), and the z-buffer merge
+    /// runs in depth-pixel order, so the result is identical to [`Registration::register_into`]
+    /// for any thread count.
     pub fn register_par_into(
         &self,
         depth: &DepthImage,
         out: &mut DepthImage,
-        targets: &mut Vec<u64>,
+        targets: &mut Targets,
     ) -> Result<()> {
         self.check(depth, out)?;
-        let w = depth.width as usize;
-        targets.resize(depth.data.len(), NOWHERE);
-        targets
-            .par_chunks_mut(w)
-            .zip(depth.data.par_chunks(w))
+        let n = depth.data.len();
+        targets.idx.resize(n, NOWHERE);
+        targets.z.resize(n, 0);
+        let runs = targets
+            .idx
+            .par_chunks_mut(RUN)
+            .zip(targets.z.par_chunks_mut(RUN));
+        runs.zip(depth.data.par_chunks(RUN))
             .enumerate()
-            .for_each(|(row, (t, d))| {
-                for (col, (slot, &mm)) in t.iter_mut().zip(d).enumerate() {
-                    *slot = match self.lut.map(row * w + col, mm) {
-                        Some((idx, z)) => (idx as u64) << 16 | z as u64,
-                        None => NOWHERE,
-                    };
-                }
+            .for_each(|(k, ((idx, z), d))| {
+                self.lut.map_run(k * RUN, d, idx, z);
             });
         out.data.fill(0);
-        for &t in targets.iter().filter(|&&t| t != NOWHERE) {
-            keep_nearest(&mut out.data[(t >> 16) as usize], t as u16);
-        }
+        merge(&mut out.data, &targets.idx, &targets.z);
         Ok(())
     }
 
@@ -109,10 +119,14 @@ impl Registration {
     }
 }
 
-/// The z-buffer rule: the nearest depth wins, 0 means empty.
-#[inline(always)]
-fn keep_nearest(slot: &mut u16, z: u16) {
-    if *slot == 0 || z < *slot {
-        *slot = z;
+/// Merges projected pixels into the z-buffer in order: the nearest depth wins, 0 is empty.
+fn merge(out: &mut [u16], idx: &[u32], z: &[u16]) {
+    for (&i, &z) in idx.iter().zip(z) {
+        if i != NOWHERE {
+            let slot = &mut out[i as usize];
+            if *slot == 0 || z < *slot {
+                *slot = z;
+            }
+        }
     }
 }

@@ -9,29 +9,46 @@ mod common;
 use calib_register::{load_kinect2, DepthImage, Distortion, Registration};
 use common::ocv::CvModel;
 
-const SERIALS: [&str; 6] = ["001530565347", "002061565347", "004429261047", "017436750747", "155954635247", "196605135147"];
+const SERIALS: [&str; 6] = [
+    "001530565347",
+    "002061565347",
+    "004429261047",
+    "017436750747",
+    "155954635247",
+    "196605135147",
+];
 
 /// The NYU frame (640×480, mm) cropped to the Kinect v2 depth size around its centre.
 fn real_depth_512x424(test: &str) -> Option<DepthImage> {
     let path = calib_testdata::shared("rgbd/nyu-dining-5/depth_1.pgm", test)?;
     let full = DepthImage::load_png(&path).unwrap();
     assert_eq!((full.width, full.height), (640, 480));
-    let data = (28..28 + 424).flat_map(|v| (64..64 + 512).map(move |u| (u, v))).map(|(u, v)| full.at(u, v)).collect();
+    let data = (28..28 + 424)
+        .flat_map(|v| (64..64 + 512).map(move |u| (u, v)))
+        .map(|(u, v)| full.at(u, v))
+        .collect();
     Some(DepthImage::from_mm(512, 424, data, "crop").unwrap())
 }
 
 #[test]
 fn matches_opencv_register_depth_on_real_calibrations() {
     let test = "matches_opencv_register_depth_on_real_calibrations";
-    let Some(depth) = real_depth_512x424(test) else { return };
+    let Some(depth) = real_depth_512x424(test) else {
+        return;
+    };
     let valid_in = depth.data.iter().filter(|&&d| d > 0).count();
     assert!(valid_in > 150_000, "{valid_in} valid input pixels");
     for serial in SERIALS {
-        let Some(dir) = calib_testdata::shared(&format!("kinect2/{serial}"), test) else { return };
+        let Some(dir) = calib_testdata::shared(&format!("kinect2/{serial}"), test) else {
+            return;
+        };
         let mut model = load_kinect2(&dir).unwrap();
         model.depth.dist = Distortion::default();
         model.depth_shift_mm = 0.0;
-        let ours = Registration::new(model.clone()).unwrap().register(&depth).unwrap();
+        let ours = Registration::new(model.clone())
+            .unwrap()
+            .register(&depth)
+            .unwrap();
         let cv = CvModel::new(&model).register_image(&depth);
         let (mut both, mut within, mut only_ours, mut only_cv, mut worst) = (0, 0, 0, 0, 0i32);
         for (&a, &b) in ours.data.iter().zip(&cv.data) {
@@ -51,9 +68,15 @@ fn matches_opencv_register_depth_on_real_calibrations() {
         assert!(both > 100_000, "{serial}: {both}");
         // The rare exceptions are ties at depth edges: one side rounds the nearer sample to a
         // neighbouring pixel (we project in f32, OpenCV's projectPoints in f64).
-        assert!(both - within <= both / 10_000, "{serial}: {} of {both} pixels differ by more than 1 mm", both - within);
+        assert!(
+            both - within <= both / 10_000,
+            "{serial}: {} of {both} pixels differ by more than 1 mm",
+            both - within
+        );
         // Pixels only one side defines: a sample rounding to a neighbouring pixel (f32 vs f64).
-        assert!(((only_ours + only_cv) as f64) < 0.001 * both as f64, "{serial}: {only_ours} + {only_cv}");
+        assert!(
+            ((only_ours + only_cv) as f64) < 0.001 * both as f64,
+            "{serial}: {only_ours} + {only_cv}"
+        );
     }
 }
-

@@ -241,7 +241,7 @@ fn parallel_registration_is_bitwise_identical() {
             .build()
             .unwrap();
         let mut out = reg.blank_output();
-        let mut targets = Vec::new();
+        let mut targets = calib_register::Targets::default();
         pool.install(|| reg.register_par_into(&depth, &mut out, &mut targets))
             .unwrap();
         assert_eq!(out, serial, "{threads} threads");

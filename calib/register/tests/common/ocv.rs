@@ -20,11 +20,16 @@ impl CvModel {
             Mat::from_slice_2d(&[[c.fx, 0.0, c.cx], [0.0, c.fy, c.cy], [0.0, 0.0, 1.0]]).unwrap()
         };
         let m = model.depth_to_color.to_homogeneous();
-        let rows: Vec<[f64; 4]> = (0..4).map(|r| [m[(r, 0)], m[(r, 1)], m[(r, 2)], m[(r, 3)]]).collect();
+        let rows: Vec<[f64; 4]> = (0..4)
+            .map(|r| [m[(r, 0)], m[(r, 1)], m[(r, 2)], m[(r, 3)]])
+            .collect();
         CvModel {
             k_depth: k(&model.depth),
             k_color: k(&model.color),
-            dist: Mat::from_slice(&model.color.dist.to_opencv()).unwrap().try_clone().unwrap(),
+            dist: Mat::from_slice(&model.color.dist.to_opencv())
+                .unwrap()
+                .try_clone()
+                .unwrap(),
             rt: Mat::from_slice_2d(&rows).unwrap(),
             size: Size::new(model.color.width as i32, model.color.height as i32),
         }
@@ -32,14 +37,24 @@ impl CvModel {
 
     /// Wraps a depth image as a 16UC1 Mat.
     pub fn depth_mat(depth: &DepthImage) -> Mat {
-        let m = Mat::new_rows_cols_with_data(depth.height as i32, depth.width as i32, &depth.data).unwrap();
+        let m = Mat::new_rows_cols_with_data(depth.height as i32, depth.width as i32, &depth.data)
+            .unwrap();
         m.try_clone().unwrap()
     }
 
     /// Runs `registerDepth` (no dilation) into `out`.
     pub fn register(&self, depth: &Mat, out: &mut Mat) {
-        opencv::rgbd::register_depth(&self.k_depth, &self.k_color, &self.dist, &self.rt, depth, self.size, out, false)
-            .unwrap();
+        opencv::rgbd::register_depth(
+            &self.k_depth,
+            &self.k_color,
+            &self.dist,
+            &self.rt,
+            depth,
+            self.size,
+            out,
+            false,
+        )
+        .unwrap();
     }
 
     /// Runs `registerDepth` and converts the result.
@@ -47,6 +62,12 @@ impl CvModel {
         let mut out = Mat::default();
         self.register(&Self::depth_mat(depth), &mut out);
         let data: Vec<u16> = out.data_typed::<u16>().unwrap().to_vec();
-        DepthImage::from_mm(self.size.width as u32, self.size.height as u32, data, "opencv").unwrap()
+        DepthImage::from_mm(
+            self.size.width as u32,
+            self.size.height as u32,
+            data,
+            "opencv",
+        )
+        .unwrap()
     }
 }
