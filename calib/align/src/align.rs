@@ -8,7 +8,7 @@ use crate::handeye_planar::{motion_pairs, PlanarHandEye};
 use crate::observability::{assess, drive_quality, Observability};
 use crate::plane::{level_and_project, roll_pitch_from_normal, trajectory_plane, TrajectoryPlane};
 use crate::pso::{thesis_pso, PsoResult};
-use crate::refine::{RefineData, RefineResult, DT, SCALE};
+use crate::refine::{RefineData, RefineResult, DT, PARAM_NAMES, SCALE};
 use crate::result::{
     pose_numbers, CameraMount, HeightSource, Residuals, StdDev, ThesisResult, Verdict,
 };
@@ -197,7 +197,8 @@ fn refined(
     })
 }
 
-/// Assembles the reported mount, fusing the floor and judging the result.
+/// Assembles the reported mount: the refined (or thesis) parameters, the floor fused in, the
+/// refused parameters blanked, and the verdict from every check.
 fn report(
     thesis: &Thesis,
     closed: Option<Result<PlanarHandEye, AlignError>>,
@@ -211,40 +212,16 @@ fn report(
         weak.push(e.to_string());
     }
     let closed = closed.and_then(Result::ok);
-    let (xyz, rpy, quat) = pose_numbers(&thesis.mount);
-    let thesis_result = ThesisResult {
-        xyz_m: xyz,
-        rpy_deg: rpy,
-        quaternion_xyzw: quat,
-        initial_yaw_deg: thesis.initial_yaw.to_degrees(),
-        plane_rms_m: thesis.plane.fit.rms_m,
-        pso: thesis.pso.clone(),
-    };
-    let rpy_rad = calib_geom::rpy_of(&thesis.mount);
-    let (mut p, std, residuals) = match &refined {
-        Some(r) => (
-            r.result.params,
-            r.uncertainty.std.map(Some),
-            Some(residuals_of(&r.result)),
-        ),
-        None => (
-            [xyz[0], xyz[1], rpy_rad[2], rpy_rad[0], rpy_rad[1], 0.0, 1.0],
-            [None; 7],
-            None,
-        ),
-    };
-    let mut std = std;
-    if let Some(f) = &floor {
-        for (i, fe) in [(3, f.roll), (4, f.pitch)] {
-            let e = fuse(
-                Estimate {
-                    value: p[i],
-                    std: std[i].unwrap_or(f64::INFINITY),
-                },
-                fe,
-            );
-            (p[i], std[i]) = (e.value, Some(e.std));
+    let (mut p, mut std) = match &refined {
+        Some(r) => (r.result.params, r.uncertainty.std.map(Some)),
+        None => {
+            let [roll, pitch, yaw] = calib_geom::rpy_of(&thesis.mount);
+            let t = thesis.mount.translation.vector;
+            ([t.x, t.y, yaw, roll, pitch, 0.0, 1.0], [None; 7])
         }
+    };
+    if let Some(f) = &floor {
+        fuse_floor(&mut p, &mut std, f);
     }
     let (z, z_std, height_source) = match &floor {
         Some(f) => (
@@ -254,81 +231,36 @@ fn report(
         ),
         None => (cfg.height_m, None, HeightSource::Config),
     };
-    if let (Some(c), Some(r)) = (&closed, &refined) {
-        let d = (c.x - r.result.params[0]).hypot(c.y - r.result.params[1]);
-        if d > 0.1 {
-            weak.push(format!(
-                "the closed form and the refinement disagree by {:.0} mm",
-                d * 1000.0
-            ));
-        }
-    }
-    if let Some(r) = &residuals {
-        if r.translation_m > cfg.observability.max_rms_sigmas * cfg.refine.sigma_translation_m
-            || r.rotation_deg > cfg.observability.max_rms_sigmas * cfg.refine.sigma_rotation_deg
-        {
-            weak.push(format!(
-                "post-fit residuals {:.1} mm / {:.2}° RMS: poor tracking or inconsistent trajectories",
-                r.translation_m * 1000.0,
-                r.rotation_deg
-            ));
-        }
-    }
-    let scale_known = refined.as_ref().is_some_and(|r| r.result.free[SCALE]);
-    let scale_flagged = scale_known && (p[SCALE] - 1.0).abs() > cfg.refine.scale_flag_tolerance;
-    if scale_flagged {
-        weak.push(format!(
-            "camera trajectory scale {:.3} is far from 1",
-            p[SCALE]
-        ));
-    }
-    let o = &cfg.observability;
-    if std[0]
-        .zip(std[1])
-        .is_some_and(|(a, b)| a.max(b) > o.max_std_xy_m)
-    {
-        weak.push(format!(
-            "x/y spread above {:.0} mm",
-            o.max_std_xy_m * 1000.0
-        ));
-    }
-    if [2, 3, 4]
-        .iter()
-        .any(|&i| std[i].is_some_and(|s| s.to_degrees() > o.max_std_rot_deg))
-    {
-        weak.push(format!("rotation spread above {:.2}°", o.max_std_rot_deg));
-    }
     let known = |name: &str| !obs.refused.iter().any(|r| r.parameter == name);
-    for r in &obs.refused {
-        weak.push(format!("{}: {}", r.parameter, r.reason));
-    }
-    let keep = |name: &str, v: f64| known(name).then_some(v);
-    let rpy_deg = [
-        keep("roll", p[3].to_degrees()),
-        keep("pitch", p[4].to_degrees()),
-        keep("yaw", p[2].to_degrees()),
-    ];
+    let free = |i: usize| refined.as_ref().is_some_and(|r| r.result.free[i]);
+    // Blank what the drive cannot determine or what was not estimated.
+    let shown: [bool; 7] = std::array::from_fn(|i| known(PARAM_NAMES[i]) && (i < DT || free(i)));
+    let value = |i: usize| shown[i].then_some(p[i]);
+    let spread = |i: usize| std[i].filter(|_| shown[i]);
+    weak.extend(checks(&p, &spread, closed.as_ref(), refined.as_ref(), cfg));
+    weak.extend(
+        obs.refused
+            .iter()
+            .map(|r| format!("{}: {}", r.parameter, r.reason)),
+    );
+    let scale_flagged = shown[SCALE] && (p[SCALE] - 1.0).abs() > cfg.refine.scale_flag_tolerance;
+    let rpy_deg = [value(3), value(4), value(2)].map(|v| v.map(f64::to_degrees));
     let mount = calib_geom::pose_from_xyz_rpy([p[0], p[1], z], [p[3], p[4], p[2]]);
-    let refined_ran = refined.is_some();
     CameraMount {
-        xyz_m: [keep("x", p[0]), keep("y", p[1]), Some(z)],
+        xyz_m: [value(0), value(1), Some(z)],
         quaternion_xyzw: rpy_deg
             .iter()
             .all(Option::is_some)
             .then(|| pose_numbers(&mount).2),
         rpy_deg,
         stddev: StdDev {
-            xyz_m: [
-                std[0].filter(|_| known("x")),
-                std[1].filter(|_| known("y")),
-                z_std,
-            ],
-            rpy_deg: [std[3], std[4], std[2]].map(|s| s.map(f64::to_degrees)),
-            time_offset_s: std[DT].filter(|_| refined.as_ref().is_some_and(|r| r.result.free[DT])),
-            scale: std[SCALE].filter(|_| scale_known),
+            xyz_m: [spread(0), spread(1), z_std],
+            rpy_deg: [spread(3), spread(4), spread(2)].map(|s| s.map(f64::to_degrees)),
+            time_offset_s: spread(DT),
+            scale: spread(SCALE),
         },
-        time_offset_s: (refined_ran && cfg.refine.estimate_time_offset).then_some(p[DT]),
-        scale: scale_known.then_some(p[SCALE]),
+        time_offset_s: value(DT),
+        scale: value(SCALE),
         scale_flagged,
         height_source,
         verdict: if weak.is_empty() {
@@ -338,10 +270,93 @@ fn report(
         },
         reason: weak.join("; "),
         refused: obs.refused,
-        thesis: Some(thesis_result),
+        thesis: Some(thesis_result(thesis)),
         closed_form: closed,
-        residuals,
+        residuals: refined.as_ref().map(|r| residuals_of(&r.result)),
         drive: obs.quality,
+    }
+}
+
+/// Roll and pitch fused with the floor's by inverse variance.
+fn fuse_floor(p: &mut [f64; 7], std: &mut [Option<f64>; 7], floor: &FloorEstimate) {
+    for (i, from_floor) in [(3, floor.roll), (4, floor.pitch)] {
+        let e = fuse(
+            Estimate {
+                value: p[i],
+                std: std[i].unwrap_or(f64::INFINITY),
+            },
+            from_floor,
+        );
+        (p[i], std[i]) = (e.value, Some(e.std));
+    }
+}
+
+/// The result's own checks: agreement of closed form and refinement, post-fit residuals, the
+/// scale, and the spreads against the accuracy bar (`spread` is `None` for blanked parameters).
+fn checks(
+    p: &[f64; 7],
+    spread: &dyn Fn(usize) -> Option<f64>,
+    closed: Option<&PlanarHandEye>,
+    refined: Option<&Refined>,
+    cfg: &AlignConfig,
+) -> Vec<String> {
+    let o = &cfg.observability;
+    let mut weak = Vec::new();
+    if let (Some(c), Some(r)) = (closed, refined) {
+        let d = (c.x - r.result.params[0]).hypot(c.y - r.result.params[1]);
+        if spread(0).is_some() && d > 0.1 {
+            weak.push(format!(
+                "the closed form and the refinement disagree by {:.0} mm",
+                d * 1000.0
+            ));
+        }
+    }
+    if let Some(r) = refined {
+        let (t, rot) = (r.result.rms_translation_m, r.result.rms_rotation_deg);
+        if t > o.max_rms_sigmas * cfg.refine.sigma_translation_m
+            || rot > o.max_rms_sigmas * cfg.refine.sigma_rotation_deg
+        {
+            weak.push(format!(
+                "post-fit residuals {:.1} mm / {:.2}° RMS: poor tracking or inconsistent trajectories",
+                t * 1000.0,
+                rot
+            ));
+        }
+    }
+    if spread(SCALE).is_some() && (p[SCALE] - 1.0).abs() > cfg.refine.scale_flag_tolerance {
+        weak.push(format!(
+            "camera trajectory scale {:.3} is far from 1",
+            p[SCALE]
+        ));
+    }
+    if [0, 1]
+        .iter()
+        .any(|&i| spread(i).is_some_and(|s| s > o.max_std_xy_m))
+    {
+        weak.push(format!(
+            "x/y spread above {:.0} mm",
+            o.max_std_xy_m * 1000.0
+        ));
+    }
+    if [2, 3, 4]
+        .iter()
+        .any(|&i| spread(i).is_some_and(|s| s.to_degrees() > o.max_std_rot_deg))
+    {
+        weak.push(format!("rotation spread above {:.2}°", o.max_std_rot_deg));
+    }
+    weak
+}
+
+/// The thesis path's answer as reported.
+fn thesis_result(thesis: &Thesis) -> ThesisResult {
+    let (xyz_m, rpy_deg, quaternion_xyzw) = pose_numbers(&thesis.mount);
+    ThesisResult {
+        xyz_m,
+        rpy_deg,
+        quaternion_xyzw,
+        initial_yaw_deg: thesis.initial_yaw.to_degrees(),
+        plane_rms_m: thesis.plane.fit.rms_m,
+        pso: thesis.pso.clone(),
     }
 }
 

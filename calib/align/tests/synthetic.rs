@@ -317,3 +317,41 @@ fn too_little_turning_refuses_x_y_and_yaw_but_keeps_roll_and_pitch() {
         );
     }
 }
+
+#[test]
+fn deterministic_and_the_thesis_only_configuration_reports_the_thesis_answer() {
+    let d = synthesize(&SynthConfig {
+        duration_s: 90.0,
+        noise_translation_m: 0.01,
+        noise_rotation_deg: 0.2,
+        seed: 13,
+        ..SynthConfig::default()
+    });
+    let cfg = config_for(&d);
+    let a = align(&d.robot, &d.camera_optical, None, &cfg).unwrap();
+    assert_eq!(
+        align(&d.robot, &d.camera_optical, None, &cfg).unwrap(),
+        a,
+        "same input, same numbers"
+    );
+    let mut thesis_only = cfg.clone();
+    thesis_only.closed_form = false;
+    thesis_only.refine.enabled = false;
+    let m = align(&d.robot, &d.camera_optical, None, &thesis_only).unwrap();
+    let t = m.thesis.as_ref().unwrap();
+    for i in 0..3 {
+        assert!((m.xyz_m[i].unwrap() - t.xyz_m[i]).abs() < 1e-12);
+        assert!((m.rpy_deg[i].unwrap() - t.rpy_deg[i]).abs() < 1e-9);
+    }
+    assert!(
+        m.time_offset_s.is_none()
+            && m.scale.is_none()
+            && m.closed_form.is_none()
+            && m.residuals.is_none()
+    );
+    let (et, er) = errors(&m, &d.mount);
+    assert!(
+        et < 0.01 && er < 0.2,
+        "thesis path on noise only: {et} m, {er}°"
+    );
+}
