@@ -29,7 +29,7 @@ pub struct PlanarHandEye {
     pub pairs: usize,
 }
 
-/// Index pairs (i, j) with `times[j] ≈ times[i] + gap` (within a tenth of the gap) for each gap.
+/// Index pairs (i, j) with `times[j] ≈ times[i] + gap` (within a quarter of the gap) for each gap.
 pub fn motion_pairs(times: &[f64], gaps_s: &[f64]) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     for &g in gaps_s {
@@ -43,7 +43,7 @@ pub fn motion_pairs(times: &[f64], gaps_s: &[f64]) -> Vec<(usize, usize)> {
                     .abs()
                     .total_cmp(&(times[b] - t - g).abs())
             }) {
-                if (times[j] - t - g).abs() <= 0.1 * g {
+                if (times[j] - t - g).abs() <= 0.25 * g {
                     out.push((i, j));
                 }
             }
@@ -166,7 +166,7 @@ mod tests {
         assert!(
             pairs
                 .iter()
-                .all(|&(i, j)| (t[j] - t[i] - 1.0).abs() <= 0.1 + 1e-9),
+                .all(|&(i, j)| (t[j] - t[i] - 1.0).abs() <= 0.25 + 1e-9),
             "{pairs:?}"
         );
         let line: Vec<Pose2> = t.iter().map(|&s| Pose2::new(0.4 * s, 0.0, 0.0)).collect();

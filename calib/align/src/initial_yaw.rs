@@ -5,21 +5,55 @@ use calib_geom::{normalize_angle, Pose2};
 
 use crate::AlignError;
 
-/// Indices of the two points farthest apart (exhaustive search; O(n²) on at most a few
-/// thousand points).
+/// Indices of the two points farthest apart. They lie on the convex hull, so the hull is built
+/// first (monotone chain, O(n log n)) and only its vertices are compared.
 pub fn farthest_pair(points: &[Pose2]) -> Option<(usize, usize)> {
-    let mut best = None;
-    let mut best_d = -1.0;
-    for i in 0..points.len() {
-        for j in i + 1..points.len() {
-            let d = (points[i].x - points[j].x).powi(2) + (points[i].y - points[j].y).powi(2);
-            if d > best_d {
-                best_d = d;
-                best = Some((i, j));
+    let hull = convex_hull(points);
+    let d2 = |a: usize, b: usize| {
+        (points[a].x - points[b].x).powi(2) + (points[a].y - points[b].y).powi(2)
+    };
+    let mut best: Option<((usize, usize), f64)> = None;
+    for (k, &a) in hull.iter().enumerate() {
+        for &b in &hull[k + 1..] {
+            let d = d2(a, b);
+            if best.is_none_or(|(_, bd)| d > bd) {
+                best = Some(((a.min(b), a.max(b)), d));
             }
         }
     }
-    best
+    best.map(|(pair, _)| pair)
+}
+
+/// Indices of the convex hull's vertices (Andrew's monotone chain); all points when fewer than 3.
+fn convex_hull(points: &[Pose2]) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..points.len()).collect();
+    idx.sort_by(|&a, &b| {
+        points[a]
+            .x
+            .total_cmp(&points[b].x)
+            .then(points[a].y.total_cmp(&points[b].y))
+    });
+    if idx.len() < 3 {
+        return idx;
+    }
+    let cross = |o: usize, a: usize, b: usize| {
+        (points[a].x - points[o].x) * (points[b].y - points[o].y)
+            - (points[a].y - points[o].y) * (points[b].x - points[o].x)
+    };
+    let mut hull: Vec<usize> = Vec::with_capacity(2 * idx.len());
+    for pass in [idx.clone(), idx.iter().rev().copied().collect()] {
+        let start = hull.len();
+        for &p in &pass {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
 }
 
 /// Yaw of the camera's level frame in the robot frame, from synchronised planar motions
@@ -62,6 +96,20 @@ mod tests {
             let est = initial_yaw(&rel, &cam).unwrap();
             assert!(normalize_angle(est - yaw).abs() < tol, "yaw {yaw}: {est}");
         }
+    }
+
+    #[test]
+    fn hull_search_matches_the_exhaustive_search() {
+        let pts: Vec<Pose2> = (0..500)
+            .map(|k| crate::synth::path_pose(crate::synth::DrivePath::FigureEight, k as f64 * 0.37))
+            .collect();
+        let d2 = |a: usize, b: usize| (pts[a].x - pts[b].x).powi(2) + (pts[a].y - pts[b].y).powi(2);
+        let brute = (0..pts.len())
+            .flat_map(|i| (i + 1..pts.len()).map(move |j| (i, j)))
+            .map(|(i, j)| d2(i, j))
+            .fold(0.0, f64::max);
+        let (a, b) = farthest_pair(&pts).unwrap();
+        assert_eq!(d2(a, b), brute);
     }
 
     #[test]

@@ -355,3 +355,32 @@ fn deterministic_and_the_thesis_only_configuration_reports_the_thesis_answer() {
         "thesis path on noise only: {et} m, {er}°"
     );
 }
+
+#[test]
+fn an_irregular_keyframe_trajectory_is_enough() {
+    let d = synthesize(&SynthConfig {
+        noise_translation_m: 0.01,
+        noise_rotation_deg: 0.2,
+        time_offset_s: 0.02,
+        seed: 14,
+        ..SynthConfig::default()
+    });
+    // Keyframes only: every 4th to 15th pose (2–7.5 Hz, irregular).
+    let all = d.camera_optical.poses();
+    let (mut k, mut step, mut kept) = (0, 4, Vec::new());
+    while k < all.len() {
+        kept.push(all[k]);
+        k += step;
+        step = 4 + (step * 7) % 12;
+    }
+    let keyframes = calib_geom::Trajectory::new(kept).unwrap();
+    assert!(keyframes.len() < all.len() / 5, "{}", keyframes.len());
+    let m = align(&d.robot, &keyframes, None, &config_for(&d)).unwrap();
+    let (et, er) = errors(&m, &d.mount);
+    assert!(et < 0.01 && er < 0.2, "{et} m, {er}°");
+    assert!(
+        (m.time_offset_s.unwrap() - 0.02).abs() < 0.003,
+        "{:?}",
+        m.time_offset_s
+    );
+}
