@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use calib_geom::Pose3;
-use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion};
 
 use crate::error::{RegisterError, Result};
 use crate::intrinsics::{Distortion, Intrinsics};
@@ -154,10 +154,4 @@ pub fn from_freenect2(
     ir_to_color: Pose3,
 ) -> Result<DepthColorModel> {
     DepthColorModel::new(ir.depth_intrinsics(), color, ir_to_color)
-}
-
-/// The IR-to-color baseline of a model, metres (about 5 cm on a Kinect v2).
-pub fn baseline(model: &DepthColorModel) -> f64 {
-    let t: Vector3<f64> = model.depth_to_color.inverse().translation.vector;
-    t.norm()
 }

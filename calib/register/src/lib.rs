@@ -27,8 +27,7 @@ pub use depth::DepthImage;
 pub use error::{RegisterError, Result};
 pub use intrinsics::{Distortion, Intrinsics};
 pub use kinect2::{
-    baseline, from_freenect2, is_kinect2_dir, load_kinect2, Freenect2IrParams, COLOR_SIZE,
-    DEPTH_SIZE,
+    from_freenect2, is_kinect2_dir, load_kinect2, Freenect2IrParams, COLOR_SIZE, DEPTH_SIZE,
 };
 pub use load::load_calibration;
 pub use lut::RayTable;

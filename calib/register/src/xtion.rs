@@ -18,7 +18,7 @@ pub const OPENNI_VFOV: f64 = 0.7966;
 
 /// An Xtion's calibration as a TOML file; every field has a default.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct XtionConfig {
     /// Which depth the tape holds; `registered` means the device already warped it into the
     /// color camera and the model is the identity. Default `raw`.
@@ -49,6 +49,7 @@ pub struct XtionConfig {
 
 /// A rigid transform as translation and roll-pitch-yaw.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Extrinsic {
     /// Translation, metres.
     pub xyz: [f64; 3],
