@@ -37,7 +37,7 @@ fn all_six_devices_load_with_their_values() {
             "{serial}"
         );
     }
-    // Spot check against the file text of one device.
+    // Spot check against the file text of one device: the exact values of its decimal strings.
     let Some(dir) = calib_testdata::shared(
         "kinect2/001530565347",
         "all_six_devices_load_with_their_values",
@@ -45,14 +45,15 @@ fn all_six_devices_load_with_their_values() {
         return;
     };
     let m = load_kinect2(&dir).unwrap();
-    assert_eq!(m.color.fx, 1.0664507059299046e+03);
-    assert_eq!(m.depth.cy, 2.1076633827605099e+02);
-    assert_eq!(m.depth.dist.k3, 7.4514913877718258e-01);
+    let f = |s: &str| s.parse::<f64>().unwrap();
+    assert_eq!(m.color.fx, f("1.0664507059299046e+03"));
+    assert_eq!(m.depth.cy, f("2.1076633827605099e+02"));
+    assert_eq!(m.depth.dist.k3, f("7.4514913877718258e-01"));
     assert_eq!(
         m.depth_to_color.translation.vector.x,
-        -5.0322817050817453e-02
+        f("-5.0322817050817453e-02")
     );
-    assert_eq!(m.depth_shift_mm, -2.3750166734104035e+01);
+    assert_eq!(m.depth_shift_mm, f("-2.3750166734104035e+01"));
 }
 
 /// Copies the yaml files of one device into a scratch folder, applying `edit` to one of them.
