@@ -6,7 +6,7 @@
 //!
 //! For each motion pair (i, j) of camera stamps, A is the robot's motion between
 //! `t_i + dt` and `t_j + dt` (interpolated) and B the camera's motion with its translation
-//! times the scale; the residuals are `t(A·ΔT) − t(ΔT·B)` over σ_t and
+//! times the scale; the residuals are `(t(A·ΔT) − t(ΔT·B)) / scale` over σ_t and
 //! `log(ΔT⁻¹·A·ΔT·B⁻¹)` over σ_r.
 
 use calib_geom::{pose_from_xyz_rpy, Pose3, Trajectory};
@@ -144,11 +144,15 @@ impl<'a> RefineData<'a> {
     }
 
     /// The two normalised residual 3-vectors of pair `k` for robot motion `a`.
+    ///
+    /// The translation residual is divided by the scale, i.e. measured in camera units: the
+    /// camera's noise then enters it unscaled, and shrinking the scale cannot shrink the noise
+    /// term (which biases a scale fitted in metres low by about σ²/|t_B|², errors in variables).
     fn pair_residual(&self, mount: &Pose3, scale: f64, k: usize, a: &Pose3) -> [Vector3<f64>; 2] {
         let (i, j) = self.pairs[k];
         let mut b = self.camera[i].inverse() * self.camera[j];
         b.translation.vector *= scale;
-        let rt = (a * mount).translation.vector - (mount * b).translation.vector;
+        let rt = ((a * mount).translation.vector - (mount * b).translation.vector) / scale;
         let rr = (mount.rotation.inverse() * a.rotation * mount.rotation * b.rotation.inverse())
             .scaled_axis();
         [rt / self.sigma_t, rr / self.sigma_r]

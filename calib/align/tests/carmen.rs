@@ -1,4 +1,4 @@
-//! On real robot motion: the corrected Intel Research Lab log (CARMEN) as the robot, with a
+//! On real robot motion: corrected CARMEN logs (Intel Research Lab, Freiburg 101) as the robot, with a
 //! camera trajectory synthesised from a known mount plus realistic SLAM noise, a clock offset
 //! and a scale error.
 
@@ -25,12 +25,11 @@ fn flaser_poses(text: &str) -> Vec<(f64, Pose2)> {
         .collect()
 }
 
-#[test]
-fn intel_lab_drive_with_synthetic_camera_gives_the_mount_within_the_bar() {
-    let Some(path) = calib_testdata::shared(
-        "laser/intel-corrected.log.gz",
-        "intel_lab_drive_with_synthetic_camera",
-    ) else {
+/// Aligns a camera synthesised on the first ten minutes of a CARMEN log's corrected poses and
+/// checks the mount against the bar. `lines` and `kept` are the FLASER lines of the file and
+/// those left after dropping stamps that step back.
+fn real_drive(rel: &str, test: &str, lines: usize, kept: usize) {
+    let Some(path) = calib_testdata::shared(rel, test) else {
         return;
     };
     let mut text = String::new();
@@ -38,8 +37,7 @@ fn intel_lab_drive_with_synthetic_camera_gives_the_mount_within_the_bar() {
         .read_to_string(&mut text)
         .unwrap();
     let scans = flaser_poses(&text);
-    assert_eq!(scans.len(), 910, "FLASER lines in the log");
-    // The log has four stamps that step back; keep the poses whose stamps increase.
+    assert_eq!(scans.len(), lines, "FLASER lines in {rel}");
     let mut poses: Vec<StampedPose> = Vec::new();
     for (t, p) in &scans {
         if poses.last().is_none_or(|q| *t > q.t) {
@@ -49,13 +47,14 @@ fn intel_lab_drive_with_synthetic_camera_gives_the_mount_within_the_bar() {
             });
         }
     }
-    assert_eq!(poses.len(), 906);
-    // The robot's true motion: constant twist between the corrected scan poses. The first ten
-    // minutes, resampled at 10 Hz as the laser SLAM would deliver it.
+    assert_eq!(poses.len(), kept);
+    // The robot's true motion: constant twist between the corrected scan poses. At most the
+    // first ten minutes, resampled at 10 Hz as the laser SLAM would deliver it.
     let truth = Trajectory::new(poses).unwrap();
-    let t0 = truth.span().unwrap().0;
+    let (t0, t1) = truth.span().unwrap();
+    let n = ((t1 - t0).min(600.0) * 10.0) as usize;
     let robot = Trajectory::new(
-        (0..6000)
+        (0..n)
             .map(|k| t0 + k as f64 * 0.1)
             .map(|t| StampedPose {
                 t,
@@ -74,31 +73,52 @@ fn intel_lab_drive_with_synthetic_camera_gives_the_mount_within_the_bar() {
         ..SynthConfig::default()
     };
     let camera = camera_from_robot(&robot, &cfg);
-    let m = align(
-        &robot,
-        &camera,
-        None,
-        &AlignConfig {
-            height_m: cfg.mount.translation.z,
-            ..AlignConfig::default()
-        },
-    )
-    .unwrap();
+    let acfg = AlignConfig {
+        height_m: cfg.mount.translation.z,
+        ..AlignConfig::default()
+    };
+    let m = align(&robot, &camera, None, &acfg).unwrap();
     let p = m.pose().expect("every parameter determined");
     let et = (p.translation.vector - cfg.mount.translation.vector).norm();
     let er = p.rotation.angle_to(&cfg.mount.rotation).to_degrees();
     eprintln!(
-        "intel: {:.2} mm, {:.4}°, offset {:?}, scale {:?}, drive {:?}",
+        "{rel}: {:.2} mm, {:.4}°, offset {:?}, scale {:?}",
         et * 1e3,
         er,
         m.time_offset_s,
-        m.scale,
-        m.drive
+        m.scale
     );
     assert!(et < 0.01 && er < 0.2, "{et} m, {er}°");
     assert!(
-        (m.time_offset_s.unwrap() - 0.02).abs() < 0.003
-            && (m.scale.unwrap() - 1.0 / 1.01).abs() < 0.002
+        (m.time_offset_s.unwrap() - 0.02).abs() < 0.003,
+        "{:?}",
+        m.time_offset_s
+    );
+    assert!(
+        (m.scale.unwrap() - 1.0 / 1.01).abs() < 0.0005,
+        "{:?}",
+        m.scale
     );
     assert_eq!(m.verdict, Verdict::Ok, "{}", m.reason);
+}
+
+#[test]
+fn intel_lab_drive_with_synthetic_camera_gives_the_mount_within_the_bar() {
+    // The log has four stamps that step back.
+    real_drive(
+        "laser/intel-corrected.log.gz",
+        "intel_lab_drive_with_synthetic_camera",
+        910,
+        906,
+    );
+}
+
+#[test]
+fn freiburg_101_drive_with_synthetic_camera_gives_the_mount_within_the_bar() {
+    real_drive(
+        "laser/freiburg-101-corrected.log.gz",
+        "freiburg_101_drive_with_synthetic_camera",
+        292,
+        292,
+    );
 }
