@@ -36,8 +36,8 @@ fn main() {
             1.01,
         ),
     ];
-    println!("| drive | camera Hz | seed | time per camera (s) | thesis error (mm, deg) | full error (mm, deg) | offset error (ms) | verdict |");
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("| drive | camera Hz | seed | time per camera (s) | thesis error (mm, deg) | full error (mm, deg) | offset error (ms) | scale error (%) | xy error / reported std | verdict |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for (name, nt, nr, drt, drr, dt, scale) in cases {
         if only.as_deref().is_some_and(|o| !name.contains(o)) {
             continue;
@@ -67,7 +67,18 @@ fn main() {
                 let (tt, tr) = errors(&thesis_pose(&m), &d.mount);
                 let (ft, fr) = errors(&m.pose().expect("determined"), &d.mount);
                 let off = (m.time_offset_s.unwrap_or(0.0) - dt) * 1e3;
-                println!("| {name} | {rate} | {seed} | {secs:.3} | {tt:.1}, {tr:.3} | {ft:.2}, {fr:.4} | {off:.2} | {:?} |", m.verdict);
+                let scale_err = (m.scale.unwrap_or(1.0) * scale - 1.0) * 100.0;
+                let p = m.pose().expect("determined");
+                let exy = (p.translation.x - d.mount.translation.x)
+                    .hypot(p.translation.y - d.mount.translation.y);
+                let sxy = m.stddev.xyz_m[0]
+                    .unwrap_or(0.0)
+                    .hypot(m.stddev.xyz_m[1].unwrap_or(0.0));
+                println!(
+                    "| {name} | {rate} | {seed} | {secs:.3} | {tt:.1}, {tr:.3} | {ft:.2}, {fr:.4} | {off:.2} | {scale_err:.3} | {:.2} | {:?} |",
+                    exy / sxy,
+                    m.verdict
+                );
             }
         }
     }
