@@ -65,7 +65,7 @@ fn realistic_noise_offset_and_scale_stay_within_a_centimetre_and_a_fifth_of_a_de
             m.time_offset_s
         );
         assert!(
-            (m.scale.unwrap() - 1.0 / 1.01).abs() < 0.002,
+            (m.scale.unwrap() - 1.0 / 1.01).abs() < 0.0005,
             "seed {seed}: scale {:?}",
             m.scale
         );
