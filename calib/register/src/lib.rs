@@ -7,6 +7,8 @@
 //! color camera (z-buffered, holes 0), [`Registration::colorize`] gives each depth pixel its
 //! color and [`Registration::cloud`] back-projects to points in any frame.
 
+#![warn(missing_docs)]
+
 mod cloud;
 mod colorize;
 mod depth;
