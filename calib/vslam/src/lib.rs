@@ -5,6 +5,7 @@
 //! [`Slam::track`] takes one frame at a time; [`output`] writes keyframes.tum, frames.tum and
 //! tracking.json.
 
+pub mod convert;
 pub mod dataset;
 mod error;
 pub mod frame;

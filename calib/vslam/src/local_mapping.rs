@@ -11,12 +11,16 @@ use crate::map::Map;
 pub struct MappingConfig {
     /// Keypoints with depth needed to start the map (default 100).
     pub min_init_points: usize,
-    /// A keyframe is due at least every this many frames (default 30, the frame rate).
+    /// Frames after a relocalization during which no keyframe is made and 50 inliers are needed
+    /// (default 30, the frame rate).
     pub max_frames: usize,
-    /// No keyframe sooner than this many frames after the last (default 0).
+    /// No keyframe sooner than this many frames after the last (default 10; ORB-SLAM's 0 relies on
+    /// its threaded mapping being busy, which a synchronous mapper never is).
     pub min_frames: usize,
     /// New keyframe when tracked points fall below this fraction of the reference keyframe's (default 0.75).
     pub ref_ratio: f64,
+    /// Reference-keyframe points count for the keyframe decision when seen by this many keyframes (default 1).
+    pub min_obs: usize,
     /// A keyframe is redundant when this fraction of its points is seen by 3 others (default 0.9).
     pub redundancy: f64,
     /// Run local bundle adjustment (default true).
@@ -30,8 +34,9 @@ impl Default for MappingConfig {
         MappingConfig {
             min_init_points: 100,
             max_frames: 30,
-            min_frames: 0,
+            min_frames: 10,
             ref_ratio: 0.75,
+            min_obs: 1,
             redundancy: 0.9,
             local_ba: true,
             ba: LocalBaConfig::default(),

@@ -95,29 +95,29 @@ impl Slam {
         let index = self.records.len();
         let frame = Frame::new(input, index, &self.cfg.frame)?;
         let mut cur = Current::new(frame, Pose3::identity());
-        let (state, inliers) = if self.map.is_empty() {
+        let (state, inliers, mut keyframe) = if self.map.is_empty() {
             self.initialize(&mut cur)
         } else {
-            self.track_frame(&mut cur)?
+            let (state, inliers) = self.track_frame(&mut cur)?;
+            (state, inliers, None)
         };
         let tracked = matches!(state, TrackState::Ok | TrackState::Relocalized);
-        let mut keyframe = None;
-        if tracked && !self.map.is_empty() && self.need_keyframe(&cur, inliers, index) {
+        if keyframe.is_none() && tracked && self.need_keyframe(&cur, inliers, index) {
             let kf = self
                 .map
                 .add_keyframe(cur.frame.clone(), cur.t_cw, &cur.points);
             local_mapping::run(&mut self.map, kf, &self.cfg.mapping);
             (self.ref_kf, self.last_kf_frame, keyframe) = (kf, index, Some(kf));
-        } else if state == TrackState::Ok && self.map.kfs.len() == 1 && index == 0 {
-            keyframe = Some(0);
+            cur.t_cw = self.map.kfs[kf].t_cw;
         }
+        let (features, with_depth) = (cur.frame.len(), cur.frame.n_with_depth());
         self.remember(cur, state, tracked);
         let rec = FrameRecord {
             index,
             stamp: input.stamp,
             state,
-            features: self.last_features(),
-            with_depth: self.last_with_depth(),
+            features,
+            with_depth,
             inliers,
             keyframe,
             relative: None,
@@ -128,19 +128,24 @@ impl Slam {
     }
 
     /// Starts the map from a frame with enough depth points; the first keyframe is the origin.
-    fn initialize(&mut self, cur: &mut Current) -> (TrackState, usize) {
+    fn initialize(&mut self, cur: &mut Current) -> (TrackState, usize, Option<KfId>) {
         if cur.frame.n_with_depth() < self.cfg.mapping.min_init_points {
-            return (TrackState::Uninitialized, 0);
+            return (TrackState::Uninitialized, 0, None);
         }
         cur.t_cw = Pose3::identity();
         let kf = self.map.add_keyframe(cur.frame.clone(), cur.t_cw, &[]);
         cur.points = self.map.kfs[kf].points.clone();
         (self.ref_kf, self.last_kf_frame) = (kf, cur.frame.index);
-        (TrackState::Ok, cur.points.iter().flatten().count())
+        (
+            TrackState::Ok,
+            cur.points.iter().flatten().count(),
+            Some(kf),
+        )
     }
 
     /// Motion model, else reference keyframe, else relocalization; then the local map.
     fn track_frame(&mut self, cur: &mut Current) -> Result<(TrackState, usize)> {
+        self.refresh_last_frame();
         let cfg = &self.cfg.tracking;
         let mut predicted = false;
         if let (false, Some(last)) = (self.lost, &self.last) {
@@ -189,7 +194,12 @@ impl Slam {
         if index < self.last_kf_frame + m.min_frames {
             return false;
         }
-        let min_obs = if n_kfs <= 2 { 2 } else { 3 };
+        // ORB-SLAM counts an RGB-D observation twice and asks for 2 (3 when > 2 keyframes): 1 (2) keyframes here.
+        let min_obs = if n_kfs <= 2 {
+            1
+        } else {
+            self.cfg.mapping.min_obs
+        };
         let rk = &self.map.kfs[self.ref_kf];
         let ref_matches = rk
             .points
@@ -199,7 +209,7 @@ impl Slam {
             .count();
         let (mut tracked_close, mut untracked_close) = (0, 0);
         for i in 0..cur.frame.len() {
-            if cur.frame.depth[i] > 0.0 {
+            if cur.frame.is_close(i) {
                 if cur.points[i].is_some() {
                     tracked_close += 1;
                 } else {
@@ -209,12 +219,9 @@ impl Slam {
         }
         let need_close = tracked_close < 100 && untracked_close > 70;
         let th_ref = if n_kfs < 2 { 0.4 } else { m.ref_ratio };
-        let c1 = index >= self.last_kf_frame + m.max_frames
-            || inliers < ref_matches / 4
-            || need_close
-            || m.min_frames == 0;
-        let c2 = ((inliers as f64) < th_ref * ref_matches as f64 || need_close) && inliers > 15;
-        c1 && c2
+        // ORB-SLAM's "enough frames passed and local mapping idle" always holds after the
+        // min_frames check, so its condition reduces to: tracking weakened w.r.t. the reference.
+        ((inliers as f64) < th_ref * ref_matches as f64 || need_close) && inliers > 15
     }
 
     /// Keeps the tracked frame as the next frame's "last frame" and updates the motion model.
@@ -237,12 +244,12 @@ impl Slam {
         });
     }
 
-    fn last_features(&self) -> usize {
-        self.last.as_ref().map_or(0, |l| l.frame.len())
-    }
-
-    fn last_with_depth(&self) -> usize {
-        self.last.as_ref().map_or(0, |l| l.frame.n_with_depth())
+    /// Re-derives the last frame's pose from its reference keyframe, which mapping may have moved.
+    fn refresh_last_frame(&mut self) {
+        let rel = self.records.last().and_then(|r| r.relative);
+        if let (Some(last), Some((kf, rel))) = (self.last.as_mut(), rel) {
+            last.t_cw = rel * self.map.keyframe_pose(kf);
+        }
     }
 
     /// Stores the newest record's pose relative to the reference keyframe.

@@ -1,0 +1,78 @@
+//! The full SLAM on the real 7-Scenes RedKitchen sequence (Kinect v1, KinectFusion reference).
+
+use calib_geom::{StampedPose, Trajectory};
+use calib_metrics::{ate, rpe, AteConfig, RpeConfig};
+use calib_vslam::dataset::SevenScenes;
+use calib_vslam::output::{frame_trajectory, keyframe_trajectory, write_outputs};
+use calib_vslam::{Slam, SlamConfig, TrackState};
+
+/// Runs the SLAM over the first `n` frames, every `step`-th.
+fn run(n: usize, step: usize) -> Option<(Slam, Trajectory)> {
+    let dir = calib_testdata::shared("rgbd/7scenes-redkitchen", "seven_scenes_slam")?;
+    let seq = SevenScenes::open(&dir).unwrap();
+    assert_eq!(seq.len, 1000, "frames in the folder");
+    let mut slam = Slam::new(SlamConfig::default());
+    let mut reference = Vec::new();
+    for i in (0..n.min(seq.len)).step_by(step) {
+        let f = seq.frame(i).unwrap();
+        slam.track(&f).unwrap();
+        reference.push(StampedPose {
+            t: f.stamp,
+            pose: seq.pose(i).unwrap(),
+        });
+    }
+    Some((slam, Trajectory::new(reference).unwrap()))
+}
+
+#[test]
+fn redkitchen_300_frames_tracks_with_centimetre_ate() {
+    let Some((slam, reference)) = run(300, 1) else {
+        return;
+    };
+    let states: Vec<TrackState> = slam.records().iter().map(|r| r.state).collect();
+    let lost = states.iter().filter(|s| **s == TrackState::Lost).count();
+    let frames = frame_trajectory(&slam);
+    let kfs = keyframe_trajectory(&slam);
+    let a = ate(&reference, &frames, &AteConfig::default()).unwrap();
+    let k = ate(&reference, &kfs, &AteConfig::default()).unwrap();
+    let r = rpe(&reference, &frames, &RpeConfig::default()).unwrap();
+    eprintln!(
+        "redkitchen 300: lost {lost}, keyframes {}, points {}; frames ATE rmse {:.4} m max {:.4}; keyframes ATE rmse {:.4} m; RPE/frame {:.4} m {:.3} deg",
+        kfs.len(),
+        slam.map().n_good_points(),
+        a.translation.rmse,
+        a.translation.max,
+        k.translation.rmse,
+        r.translation.rmse,
+        r.rotation_deg.rmse
+    );
+    let out = calib_testdata::scratch("redkitchen_300");
+    write_outputs(&slam, &out).unwrap();
+    let tum_lines = |f: &str| {
+        std::fs::read_to_string(out.join(f))
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .count()
+    };
+    assert_eq!(tum_lines("keyframes.tum"), kfs.len());
+    assert_eq!(tum_lines("frames.tum"), 300 - lost);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("tracking.json")).unwrap()).unwrap();
+    let recs = json["frames"].as_array().unwrap();
+    assert_eq!(recs.len(), 300);
+    assert_eq!(recs.iter().filter(|r| r["state"] == "lost").count(), lost);
+    assert!(recs.iter().filter(|r| !r["keyframe"].is_null()).count() >= kfs.len());
+    // Measured (see docs/benchmarks.md): 2 lost, frames ATE 5.0 cm, keyframes 2.7 cm.
+    assert!(lost <= 5, "{lost} frames lost");
+    assert!(
+        a.translation.rmse < 0.08,
+        "frame ATE {} m",
+        a.translation.rmse
+    );
+    assert!(
+        k.translation.rmse < 0.05,
+        "keyframe ATE {} m",
+        k.translation.rmse
+    );
+}
