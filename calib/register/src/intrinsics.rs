@@ -163,6 +163,9 @@ impl Intrinsics {
         if self.height == 0 {
             return bad("height", 0.0, "must be positive");
         }
+        if self.width as u64 * self.height as u64 >= 1 << 31 {
+            return bad("width", self.width as f64, "image of 2^31 pixels or more");
+        }
         for (param, v) in [("fx", self.fx), ("fy", self.fy)] {
             if !v.is_finite() || v <= 0.0 {
                 return bad(param, v, "focal length must be finite and positive");

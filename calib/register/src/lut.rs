@@ -159,8 +159,8 @@ impl ProjectionLut {
                 & (u < self.size[0])
                 & (v < self.size[1])
                 & (1.0..65535.5).contains(&z_out);
-            let pixel =
-                (to_int(v, self.size[1]) as u32) * self.stride + to_int(u, self.size[0]) as u32;
+            let row = (to_int(v, self.size[1]) as u32).wrapping_mul(self.stride);
+            let pixel = row.wrapping_add(to_int(u, self.size[0]) as u32);
             idx[j] = if ok { pixel } else { NOWHERE };
             zmm[j] = to_int(z_out, 65535.0) as u16;
         }
