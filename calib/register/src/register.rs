@@ -85,9 +85,9 @@ impl Registration {
     }
 
     /// Registers `depth` into `out` on the current rayon pool: the projection runs in parallel
-    /// over runs of depth pixels into `targets` (reused between frames), and the z-buffer merge
-    /// runs in depth-pixel order, so the result is identical to [`Registration::register_into`]
-    /// for any thread count.
+    /// over runs of depth pixels into `targets` (reused between frames), then each thread merges
+    /// the samples falling in its band of output pixels; the z-buffer minimum is independent of
+    /// order, so the result is identical to [`Registration::register_into`] for any thread count.
     pub fn register_par_into(
         &self,
         depth: &DepthImage,
@@ -107,8 +107,25 @@ impl Registration {
             .for_each(|(k, ((idx, z), d))| {
                 self.lut.map_run(k * RUN, d, idx, z);
             });
-        out.data.fill(0);
-        merge(&mut out.data, &targets.idx, &targets.z);
+        // The z-buffer rule (minimum) does not depend on the order of the samples, so each
+        // thread clears and fills its own band of output pixels from the whole target list.
+        let band = out.data.len().div_ceil(rayon::current_num_threads().max(1));
+        out.data
+            .par_chunks_mut(band)
+            .enumerate()
+            .for_each(|(b, chunk)| {
+                chunk.fill(0);
+                let lo = (b * band) as u32;
+                let hi = lo + chunk.len() as u32;
+                let mine = targets
+                    .idx
+                    .iter()
+                    .zip(&targets.z)
+                    .filter(|(&i, _)| (lo..hi).contains(&i));
+                for (&i, &z) in mine {
+                    keep_nearest(&mut chunk[(i - lo) as usize], z);
+                }
+            });
         Ok(())
     }
 
@@ -119,14 +136,20 @@ impl Registration {
     }
 }
 
-/// Merges projected pixels into the z-buffer in order: the nearest depth wins, 0 is empty.
+/// Merges projected pixels into the z-buffer.
 fn merge(out: &mut [u16], idx: &[u32], z: &[u16]) {
     for (&i, &z) in idx.iter().zip(z) {
         if i != NOWHERE {
-            let slot = &mut out[i as usize];
-            if *slot == 0 || z < *slot {
-                *slot = z;
-            }
+            keep_nearest(&mut out[i as usize], z);
         }
+    }
+}
+
+/// The z-buffer rule: the nearest depth wins, 0 is empty. A minimum, so the result does not
+/// depend on the order in which samples arrive.
+#[inline(always)]
+fn keep_nearest(slot: &mut u16, z: u16) {
+    if *slot == 0 || z < *slot {
+        *slot = z;
     }
 }
