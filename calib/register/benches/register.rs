@@ -105,7 +105,7 @@ fn main() {
 
 fn opencv_side(model: &DepthColorModel, depth: &DepthImage, n: usize, ours_1: f64) {
     let cv = CvModel::new(model);
-    let mat = CvModel::depth_mat(depth);
+    let mat = cv.depth_mat(depth);
     let mut out = opencv::core::Mat::default();
     opencv::core::set_num_threads(1).unwrap();
     let (med, cpu) = time(n / 4, || cv.register(&mat, &mut out));

@@ -35,11 +35,25 @@ impl CvModel {
         }
     }
 
-    /// Wraps a depth image as a 16UC1 Mat.
-    pub fn depth_mat(depth: &DepthImage) -> Mat {
-        let m = Mat::new_rows_cols_with_data(depth.height as i32, depth.width as i32, &depth.data)
-            .unwrap();
-        m.try_clone().unwrap()
+    /// The depth image as a 16UC1 Mat for [`CvModel::register`], zero-padded at the right and
+    /// bottom to at least the output size: OpenCV 4.6's `registerDepth` walks a point grid of
+    /// the *output* size over the input rows (its cost scales with the output size), so an
+    /// input smaller than the output would be read out of bounds. Padding with "no depth"
+    /// leaves its result unchanged.
+    pub fn depth_mat(&self, depth: &DepthImage) -> Mat {
+        let w = depth.width.max(self.size.width as u32);
+        let h = depth.height.max(self.size.height as u32);
+        let mut padded = vec![0u16; (w * h) as usize];
+        for (row, src) in padded
+            .chunks_mut(w as usize)
+            .zip(depth.data.chunks(depth.width as usize))
+        {
+            row[..src.len()].copy_from_slice(src);
+        }
+        Mat::new_rows_cols_with_data(h as i32, w as i32, &padded)
+            .unwrap()
+            .try_clone()
+            .unwrap()
     }
 
     /// Runs `registerDepth` (no dilation) into `out`.
@@ -60,7 +74,7 @@ impl CvModel {
     /// Runs `registerDepth` and converts the result.
     pub fn register_image(&self, depth: &DepthImage) -> DepthImage {
         let mut out = Mat::default();
-        self.register(&Self::depth_mat(depth), &mut out);
+        self.register(&self.depth_mat(depth), &mut out);
         let data: Vec<u16> = out.data_typed::<u16>().unwrap().to_vec();
         DepthImage::from_mm(
             self.size.width as u32,
