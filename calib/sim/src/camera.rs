@@ -5,6 +5,7 @@
 use calib_geom::Pose3;
 use calib_tape::msg::{CameraInfo, Header};
 use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Which device a camera is.
@@ -53,7 +54,10 @@ impl Intrinsics {
         let [k1, k2, p1, p2, k3] = self.dist;
         let r2 = x * x + y * y;
         let radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-        (x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x), y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y)
+        (
+            x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x),
+            y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y,
+        )
     }
 
     /// The pixel where a point in the optical frame appears (`None` behind the camera).
@@ -65,14 +69,19 @@ impl Intrinsics {
         Some((self.fx * x + self.cx, self.fy * y + self.cy))
     }
 
-    /// Normalized (undistorted) coordinates of pixel (`u`, `v`), by fixed-point iteration.
+    /// Normalized (undistorted) coordinates of pixel (`u`, `v`), by fixed-point iteration to
+    /// 1e-12 (at most 100 steps).
     pub fn undistort(&self, u: f64, v: f64) -> (f64, f64) {
         let (xd, yd) = ((u - self.cx) / self.fx, (v - self.cy) / self.fy);
         let (mut x, mut y) = (xd, yd);
-        for _ in 0..50 {
+        for _ in 0..100 {
             let (dx, dy) = self.distort(x, y);
-            x += xd - dx;
-            y += yd - dy;
+            let (ex, ey) = (xd - dx, yd - dy);
+            x += ex;
+            y += ey;
+            if ex.abs() + ey.abs() < 1e-12 {
+                break;
+            }
         }
         (x, y)
     }
@@ -80,14 +89,18 @@ impl Intrinsics {
     /// The ray `(x, y, 1)` in the optical frame of every pixel, row-major: a point at depth z along
     /// it is `z · ray`.
     pub fn rays(&self) -> Vec<Vector3<f64>> {
-        let mut out = Vec::with_capacity((self.width * self.height) as usize);
-        for v in 0..self.height {
-            for u in 0..self.width {
-                let (x, y) = self.undistort(u as f64, v as f64);
-                out.push(Vector3::new(x, y, 1.0));
-            }
-        }
-        out
+        let rows: Vec<Vec<Vector3<f64>>> = (0..self.height)
+            .into_par_iter()
+            .map(|v| {
+                (0..self.width)
+                    .map(|u| {
+                        let (x, y) = self.undistort(u as f64, v as f64);
+                        Vector3::new(x, y, 1.0)
+                    })
+                    .collect()
+            })
+            .collect();
+        rows.into_iter().flatten().collect()
     }
 
     /// The same camera at `scale` times the resolution.
@@ -113,7 +126,9 @@ impl Intrinsics {
             d: self.dist.to_vec(),
             k: [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0],
             r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-            p: [self.fx, 0.0, self.cx, 0.0, 0.0, self.fy, self.cy, 0.0, 0.0, 0.0, 1.0, 0.0],
+            p: [
+                self.fx, 0.0, self.cx, 0.0, 0.0, self.fy, self.cy, 0.0, 0.0, 0.0, 1.0, 0.0,
+            ],
             ..CameraInfo::default()
         }
     }
@@ -194,22 +209,59 @@ impl Device {
         match model {
             DeviceModel::Kinect2 => Device {
                 model,
-                color: Intrinsics { width: 1920, height: 1080, fx: 1056.0, fy: 1055.0, cx: 958.5, cy: 538.0, dist: [0.045, -0.048, 0.0006, -0.0004, 0.012] }
-                    .scaled(color_scale),
-                depth: Intrinsics { width: 512, height: 424, fx: 365.6, fy: 365.4, cx: 257.2, cy: 206.8, dist: [0.092, -0.272, 0.0, 0.0, 0.094] },
+                color: Intrinsics {
+                    width: 1920,
+                    height: 1080,
+                    fx: 1056.0,
+                    fy: 1055.0,
+                    cx: 958.5,
+                    cy: 538.0,
+                    dist: [0.045, -0.048, 0.0006, -0.0004, 0.012],
+                }
+                .scaled(color_scale),
+                depth: Intrinsics {
+                    width: 512,
+                    height: 424,
+                    fx: 365.6,
+                    fy: 365.4,
+                    cx: 257.2,
+                    cy: 206.8,
+                    dist: [0.092, -0.272, 0.0, 0.0, 0.094],
+                },
                 // The color camera sits 5.2 cm right of the IR camera (seen from behind).
                 link_to_color: optical_at(-0.052),
                 link_to_depth: optical_at(0.0),
-                depth_model: DepthModel::TimeOfFlight { std0: 0.0015 * noise_scale, std_per_m: 0.0012 * noise_scale, flying_rate: 0.6, edge_jump: 0.08 },
+                depth_model: DepthModel::TimeOfFlight {
+                    std0: 0.0015 * noise_scale,
+                    std_per_m: 0.0012 * noise_scale,
+                    flying_rate: 0.6,
+                    edge_jump: 0.08,
+                },
                 depth_range: (0.5, 4.5),
                 color_jpeg: true,
                 color_noise: 2.0,
             },
             DeviceModel::Xtion => Device {
                 model,
-                color: Intrinsics { width: 640, height: 480, fx: 538.0, fy: 537.0, cx: 318.9, cy: 241.2, dist: [0.035, -0.092, 0.0011, -0.0006, 0.0] }
-                    .scaled(color_scale),
-                depth: Intrinsics { width: 640, height: 480, fx: 570.3, fy: 570.3, cx: 319.5, cy: 239.5, dist: [-0.028, 0.061, 0.0, 0.0, 0.0] },
+                color: Intrinsics {
+                    width: 640,
+                    height: 480,
+                    fx: 538.0,
+                    fy: 537.0,
+                    cx: 318.9,
+                    cy: 241.2,
+                    dist: [0.035, -0.092, 0.0011, -0.0006, 0.0],
+                }
+                .scaled(color_scale),
+                depth: Intrinsics {
+                    width: 640,
+                    height: 480,
+                    fx: 570.3,
+                    fy: 570.3,
+                    cx: 319.5,
+                    cy: 239.5,
+                    dist: [-0.028, 0.061, 0.0, 0.0, 0.0],
+                },
                 // IR camera 2 cm right of the link origin, color 2.5 cm further right, projector
                 // 7.5 cm left of the IR camera.
                 link_to_color: optical_at(-0.045),
@@ -232,8 +284,15 @@ impl Device {
     /// Depth noise std (metres) the model predicts at depth `z` (for a surface facing the camera).
     pub fn depth_std(&self, z: f64) -> f64 {
         match self.depth_model {
-            DepthModel::TimeOfFlight { std0, std_per_m, .. } => std0 + std_per_m * z,
-            DepthModel::StructuredLight { focal_baseline, disparity_std, subpixel, .. } => {
+            DepthModel::TimeOfFlight {
+                std0, std_per_m, ..
+            } => std0 + std_per_m * z,
+            DepthModel::StructuredLight {
+                focal_baseline,
+                disparity_std,
+                subpixel,
+                ..
+            } => {
                 // Noise plus the uniform quantization step, both in disparity, mapped to depth.
                 let d = (disparity_std.powi(2) + (1.0 / subpixel).powi(2) / 12.0).sqrt();
                 z * z * d / focal_baseline
@@ -251,10 +310,18 @@ mod tests {
         for m in [DeviceModel::Kinect2, DeviceModel::Xtion] {
             let d = Device::new(m, 1.0, 1.0);
             for k in [d.color, d.depth] {
-                for (u, v) in [(0.0, 0.0), (k.width as f64 - 1.0, 3.0), (k.cx, k.cy), (100.0, k.height as f64 - 1.0)] {
+                for (u, v) in [
+                    (0.0, 0.0),
+                    (k.width as f64 - 1.0, 3.0),
+                    (k.cx, k.cy),
+                    (100.0, k.height as f64 - 1.0),
+                ] {
                     let (x, y) = k.undistort(u, v);
                     let (pu, pv) = k.project(&Vector3::new(x * 2.0, y * 2.0, 2.0)).unwrap();
-                    assert!((pu - u).abs() < 1e-6 && (pv - v).abs() < 1e-6, "{m:?} {u},{v} -> {pu},{pv}");
+                    assert!(
+                        (pu - u).abs() < 1e-6 && (pv - v).abs() < 1e-6,
+                        "{m:?} {u},{v} -> {pu},{pv}"
+                    );
                 }
             }
         }
@@ -276,6 +343,9 @@ mod tests {
         let p = Vector3::new(0.3, -0.2, 1.0);
         let (u, v) = k.project(&p).unwrap();
         let (us, vs) = s.project(&p).unwrap();
-        assert!(((u + 0.5) * 0.25 - 0.5 - us).abs() < 1e-9 && ((v + 0.5) * 0.25 - 0.5 - vs).abs() < 1e-9);
+        assert!(
+            ((u + 0.5) * 0.25 - 0.5 - us).abs() < 1e-9
+                && ((v + 0.5) * 0.25 - 0.5 - vs).abs() < 1e-9
+        );
     }
 }

@@ -23,7 +23,14 @@ pub struct Sample {
 /// Captures jitter around the nominal period, receipt = capture + latency + an exponential delay
 /// of mean `jitter` (kept in order: a driver publishes in sequence), and samples are dropped with
 /// probability `drop_rate`. Deterministic in (`seed`, `stream`).
-pub fn schedule(clock: &ClockConfig, rate: f64, duration: f64, phase: f64, seed: u64, stream: &str) -> Vec<Sample> {
+pub fn schedule(
+    clock: &ClockConfig,
+    rate: f64,
+    duration: f64,
+    phase: f64,
+    seed: u64,
+    stream: &str,
+) -> Vec<Sample> {
     let period = 1.0 / rate;
     let n = ((duration - phase) / period).floor().max(-1.0) as i64 + 1;
     let mut out = Vec::with_capacity(n.max(0) as usize);
@@ -32,12 +39,21 @@ pub fn schedule(clock: &ClockConfig, rate: f64, duration: f64, phase: f64, seed:
         let mut rng = rng_for(seed, stream, index);
         let jitter = gauss(&mut rng, clock.period_jitter).clamp(-0.25 * period, 0.25 * period);
         let capture = (phase + index as f64 * period + jitter).clamp(0.0, duration);
-        let delay = if clock.jitter > 0.0 { -clock.jitter * (1.0 - rng.gen::<f64>()).ln() } else { 0.0 };
+        let delay = if clock.jitter > 0.0 {
+            -clock.jitter * (1.0 - rng.gen::<f64>()).ln()
+        } else {
+            0.0
+        };
         let receipt = (capture + clock.latency + delay).max(last_receipt + 1e-6);
         let dropped = clock.drop_rate > 0.0 && rng.gen::<f64>() < clock.drop_rate;
         if !dropped {
             last_receipt = receipt;
-            out.push(Sample { index, capture, stamp: capture + clock.offset, receipt });
+            out.push(Sample {
+                index,
+                capture,
+                stamp: capture + clock.offset,
+                receipt,
+            });
         }
     }
     out
@@ -49,7 +65,13 @@ mod tests {
 
     #[test]
     fn stamps_carry_the_offset_and_receipts_the_latency() {
-        let c = ClockConfig { offset: -0.03, latency: 0.02, jitter: 0.004, period_jitter: 0.0005, drop_rate: 0.1 };
+        let c = ClockConfig {
+            offset: -0.03,
+            latency: 0.02,
+            jitter: 0.004,
+            period_jitter: 0.0005,
+            drop_rate: 0.1,
+        };
         let s = schedule(&c, 30.0, 10.0, 0.01, 5, "cam");
         assert!(s.len() > 240 && s.len() < 300, "{}", s.len());
         let mean_delay: f64 = s.iter().map(|x| x.receipt - x.capture).sum::<f64>() / s.len() as f64;

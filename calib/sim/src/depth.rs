@@ -4,7 +4,7 @@
 
 use crate::camera::{DepthModel, Device};
 use crate::noise::{gauss, rng_for};
-use crate::render::{cast_image, RayTable};
+use crate::render::{cast_image, cull, RayTable, Rect};
 use crate::world::{Hit, World};
 use calib_geom::Pose3;
 use nalgebra::Vector3;
@@ -13,8 +13,17 @@ use rayon::prelude::*;
 
 /// A 16UC1 depth image (millimetres, 0 = invalid) of `device` whose depth optical frame is at
 /// `pose` in the map, frame number `frame` of stream `stream`.
-pub fn render_depth(world: &World, device: &Device, pose: &Pose3, table: &RayTable, seed: u64, stream: &str, frame: u64) -> Vec<u16> {
+pub fn render_depth(
+    world: &World,
+    device: &Device,
+    pose: &Pose3,
+    table: &RayTable,
+    seed: u64,
+    stream: &str,
+    frame: u64,
+) -> Vec<u16> {
     let hits = cast_image(world, pose, table);
+    let shadow_candidates = shadow_candidates(world, device, pose, table);
     let w = table.intr.width as usize;
     let (zmin, zmax) = device.depth_range;
     let fly_stream = format!("{stream}.flying");
@@ -29,14 +38,27 @@ pub fn render_depth(world: &World, device: &Device, pose: &Pose3, table: &RayTab
                     let Some(hit) = hits[i] else { return 0 };
                     let ray = &table.rays[i];
                     let z = match device.depth_model {
-                        DepthModel::TimeOfFlight { std0, std_per_m, flying_rate, edge_jump } => {
-                            let z = flying(&hits, w, row, col, hit.t, flying_rate, edge_jump, &mut fly);
+                        DepthModel::TimeOfFlight {
+                            std0,
+                            std_per_m,
+                            flying_rate,
+                            edge_jump,
+                        } => {
+                            let z =
+                                flying(&hits, w, row, col, hit.t, flying_rate, edge_jump, &mut fly);
                             time_of_flight(z, ray, &hit, pose, std0, std_per_m, &mut rng)
                         }
-                        DepthModel::StructuredLight { .. } => structured_light(world, device, pose, &hit, ray, &mut rng),
+                        DepthModel::StructuredLight { .. } => {
+                            let occluders = shadow_candidates
+                                .as_ref()
+                                .map(|c| occluders_of(c, ray, device));
+                            structured_light(world, device, pose, &hit, ray, occluders, &mut rng)
+                        }
                     };
                     match z {
-                        Some(z) if z >= zmin && z <= zmax => (z * 1000.0).round().min(65535.0) as u16,
+                        Some(z) if z >= zmin && z <= zmax => {
+                            (z * 1000.0).round().min(65535.0) as u16
+                        }
                         _ => 0,
                     }
                 })
@@ -49,7 +71,16 @@ pub fn render_depth(world: &World, device: &Device, pose: &Pose3, table: &RayTab
 /// On a depth edge (a 4-neighbour more than `edge_jump` away), the pixel's return mixes both
 /// surfaces with probability `rate`: its depth lands anywhere between them (a flying pixel).
 #[allow(clippy::too_many_arguments)]
-fn flying(hits: &[Option<Hit>], w: usize, row: usize, col: usize, z: f64, rate: f64, edge_jump: f64, rng: &mut impl Rng) -> f64 {
+fn flying(
+    hits: &[Option<Hit>],
+    w: usize,
+    row: usize,
+    col: usize,
+    z: f64,
+    rate: f64,
+    edge_jump: f64,
+    rng: &mut impl Rng,
+) -> f64 {
     let h = hits.len() / w;
     let mut far = z;
     for (dr, dc) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
@@ -73,7 +104,15 @@ fn flying(hits: &[Option<Hit>], w: usize, row: usize, col: usize, z: f64, rate: 
 
 /// Time of flight measures the radial distance; its noise grows with range and at grazing
 /// incidence; no return beyond 85° incidence.
-fn time_of_flight(z: f64, ray: &Vector3<f64>, hit: &Hit, pose: &Pose3, std0: f64, std_per_m: f64, rng: &mut impl Rng) -> Option<f64> {
+fn time_of_flight(
+    z: f64,
+    ray: &Vector3<f64>,
+    hit: &Hit,
+    pose: &Pose3,
+    std0: f64,
+    std_per_m: f64,
+    rng: &mut impl Rng,
+) -> Option<f64> {
     let len = ray.norm();
     let cos = (hit.normal.dot(&(pose.rotation * ray)) / len).abs();
     if cos < 85f64.to_radians().cos() {
@@ -86,21 +125,88 @@ fn time_of_flight(z: f64, ray: &Vector3<f64>, hit: &Hit, pose: &Pose3, std0: f64
 
 /// Structured light: the projector must light the point, the incidence must not graze, and the
 /// measured disparity is noisy and quantized.
-fn structured_light(world: &World, device: &Device, pose: &Pose3, hit: &Hit, ray: &Vector3<f64>, rng: &mut impl Rng) -> Option<f64> {
-    let DepthModel::StructuredLight { focal_baseline, disparity_std, subpixel, projector, max_incidence_deg, hole_rate } = device.depth_model else {
+fn structured_light(
+    world: &World,
+    device: &Device,
+    pose: &Pose3,
+    hit: &Hit,
+    ray: &Vector3<f64>,
+    occluders: Option<Vec<usize>>,
+    rng: &mut impl Rng,
+) -> Option<f64> {
+    let DepthModel::StructuredLight {
+        focal_baseline,
+        disparity_std,
+        subpixel,
+        projector,
+        max_incidence_deg,
+        hole_rate,
+    } = device.depth_model
+    else {
         return None;
     };
     let view = pose.rotation * ray;
-    if (hit.normal.dot(&view) / view.norm()).abs() < max_incidence_deg.to_radians().cos() || rng.gen::<f64>() < hole_rate {
+    if (hit.normal.dot(&view) / view.norm()).abs() < max_incidence_deg.to_radians().cos()
+        || rng.gen::<f64>() < hole_rate
+    {
         return None;
     }
-    let proj = pose.transform_point(&Vector3::from(projector).into()).coords;
+    let proj = pose
+        .transform_point(&Vector3::from(projector).into())
+        .coords;
     let to_point = hit.point - proj;
-    let lit = world.cast(&proj, &to_point).is_some_and(|h| h.t > 1.0 - 0.01 / to_point.norm());
+    let shadow = match occluders {
+        Some(blocks) => world.cast_among(&proj, &to_point, blocks),
+        None => world.cast(&proj, &to_point),
+    };
+    let lit = shadow.is_some_and(|h| h.t > 1.0 - 0.01 / to_point.norm());
     if !lit {
         return None;
     }
     let d = focal_baseline / hit.t + gauss(rng, disparity_std);
     let dq = (d * subpixel).round() / subpixel;
     (dq > 0.0).then(|| focal_baseline / dq)
+}
+
+/// Blocks that may shadow a pixel from the projector. With the projector on the optical frame's
+/// x axis, the segment projector → point projects onto the point's own image row (same
+/// normalized y), on the projector's side of the point: only blocks whose rectangle reaches
+/// there can occlude. `None` (test all blocks) for a projector off the x axis.
+fn shadow_candidates(
+    world: &World,
+    device: &Device,
+    pose: &Pose3,
+    table: &RayTable,
+) -> Option<Vec<(usize, Rect)>> {
+    let DepthModel::StructuredLight { projector, .. } = device.depth_model else {
+        return None;
+    };
+    if projector[1] != 0.0 || projector[2] != 0.0 {
+        return None;
+    }
+    let b = table.bounds;
+    Some(cull(
+        world,
+        pose,
+        &[f64::NEG_INFINITY, f64::INFINITY, b[2], b[3]],
+    ))
+}
+
+fn occluders_of(candidates: &[(usize, Rect)], ray: &Vector3<f64>, device: &Device) -> Vec<usize> {
+    let DepthModel::StructuredLight { projector, .. } = device.depth_model else {
+        return Vec::new();
+    };
+    candidates
+        .iter()
+        .filter(|(_, r)| {
+            ray.y >= r[2]
+                && ray.y <= r[3]
+                && if projector[0] < 0.0 {
+                    r[0] <= ray.x
+                } else {
+                    r[1] >= ray.x
+                }
+        })
+        .map(|(i, _)| *i)
+        .collect()
 }

@@ -56,5 +56,8 @@ pub type Result<T> = std::result::Result<T, SimError>;
 
 /// An [`SimError::Invalid`] for `field`.
 pub(crate) fn invalid(field: impl Into<String>, reason: impl Into<String>) -> SimError {
-    SimError::Invalid { field: field.into(), reason: reason.into() }
+    SimError::Invalid {
+        field: field.into(),
+        reason: reason.into(),
+    }
 }

@@ -22,7 +22,15 @@ pub fn time_increment(cfg: &LaserConfig) -> f64 {
 /// The scan whose first beam is captured at true time `capture`, number `index` of the stream.
 ///
 /// Ranges follow REP 117: NaN for a dropout, +∞ beyond `range_max`, −∞ nearer than `range_min`.
-pub fn scan(world: &World, cfg: &LaserConfig, route: &Route, capture: f64, index: u64, seed: u64, header: Header) -> LaserScan {
+pub fn scan(
+    world: &World,
+    cfg: &LaserConfig,
+    route: &Route,
+    capture: f64,
+    index: u64,
+    seed: u64,
+    header: Header,
+) -> LaserScan {
     let mount = cfg.mount.pose();
     let dt = time_increment(cfg);
     let mut rng = rng_for(seed, "laser", index);

@@ -29,12 +29,13 @@ pub use drive::{simulate, DriveSummary, Progress, SimOptions};
 pub use error::{Result, SimError};
 pub use laser::{beam_count, scan, time_increment};
 pub use odometry::{simulate_odometry, OdomSample};
-pub use render::{cast_image, render_color, RayTable};
+pub use render::{cast_image, render_color, upsample, RayTable};
 pub use rig::{CameraRig, Rig};
 pub use route::{Route, State, ROUTE_DT};
 pub use scenario::{
-    figure_eight, BoxItem, CameraConfig, ClockConfig, Door, FloorMark, LaserConfig, Mount, NominalConfig, OdometryConfig, RoomConfig,
-    RouteConfig, Scenario, Segment, Surface, Table, TextureConfig, BUILTIN_NAMES,
+    figure_eight, BoxItem, CameraConfig, ClockConfig, Door, FloorMark, LaserConfig, Mount,
+    NominalConfig, OdometryConfig, RoomConfig, RouteConfig, Scenario, Segment, Surface, Table,
+    TextureConfig, BUILTIN_NAMES,
 };
 pub use texture::{texture_dir, Texture};
 pub use truth::{nominal_mount, FramePose, GroundTruth, WheelTruth, GROUND_TRUTH_KEY};

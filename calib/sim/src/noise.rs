@@ -71,6 +71,9 @@ mod tests {
         }
         let m = s / (3 * n) as f64;
         let sd = (s2 / (3 * n) as f64 - m * m).sqrt();
-        assert!(m.abs() < 0.03 && (sd - 2.0).abs() < 0.05, "mean {m} std {sd}");
+        assert!(
+            m.abs() < 0.03 && (sd - 2.0).abs() < 0.05,
+            "mean {m} std {sd}"
+        );
     }
 }

@@ -25,12 +25,24 @@ pub struct OdomSample {
 }
 
 /// Runs the wheels along `route` and integrates the encoder ticks at each of `schedule`'s captures.
-pub fn simulate_odometry(cfg: &OdometryConfig, route: &Route, schedule: &[Sample], seed: u64) -> Vec<OdomSample> {
+pub fn simulate_odometry(
+    cfg: &OdometryConfig,
+    route: &Route,
+    schedule: &[Sample],
+    seed: u64,
+) -> Vec<OdomSample> {
     let states = route.states();
     let b_true = cfg.wheelbase * (1.0 + cfg.wheelbase_error);
-    let r_true = [cfg.wheel_radius * (1.0 + cfg.left_radius_error), cfg.wheel_radius * (1.0 + cfg.right_radius_error)];
+    let r_true = [
+        cfg.wheel_radius * (1.0 + cfg.left_radius_error),
+        cfg.wheel_radius * (1.0 + cfg.right_radius_error),
+    ];
     let per_tick = TAU * cfg.wheel_radius / cfg.ticks_per_rev as f64;
-    let keep = if cfg.slip_time > 0.0 { (-ROUTE_DT / cfg.slip_time).exp() } else { 0.0 };
+    let keep = if cfg.slip_time > 0.0 {
+        (-ROUTE_DT / cfg.slip_time).exp()
+    } else {
+        0.0
+    };
     let drive = cfg.slip_std * (1.0 - keep * keep).sqrt();
     let mut rng = rng_for(seed, "odometry.slip", 0);
     let mut slip = [gauss(&mut rng, cfg.slip_std), gauss(&mut rng, cfg.slip_std)];
@@ -56,7 +68,10 @@ pub fn simulate_odometry(cfg: &OdometryConfig, route: &Route, schedule: &[Sample
         // 3. Integrate with the nominal geometry.
         let (v, w) = match last {
             Some((stamp, prev)) => {
-                let d = [(ticks[0] - prev[0]) as f64 * per_tick, (ticks[1] - prev[1]) as f64 * per_tick];
+                let d = [
+                    (ticks[0] - prev[0]) as f64 * per_tick,
+                    (ticks[1] - prev[1]) as f64 * per_tick,
+                ];
                 let ds = (d[0] + d[1]) / 2.0;
                 let dth = (d[1] - d[0]) / cfg.wheelbase;
                 pose = pose.compose(&arc(ds, dth));
@@ -66,7 +81,13 @@ pub fn simulate_odometry(cfg: &OdometryConfig, route: &Route, schedule: &[Sample
             None => (0.0, 0.0),
         };
         last = Some((s.stamp, ticks));
-        out.push(OdomSample { sample: *s, pose, v, w, ticks });
+        out.push(OdomSample {
+            sample: *s,
+            pose,
+            v,
+            w,
+            ticks,
+        });
     }
     out
 }
@@ -88,41 +109,81 @@ mod tests {
 
     fn run(route: &RouteConfig, cfg: &OdometryConfig, seed: u64) -> (Route, Vec<OdomSample>) {
         let r = Route::build(route).unwrap();
-        let sched = schedule(&ClockConfig::default(), cfg.rate, r.duration(), 0.0, seed, "odom");
+        let sched = schedule(
+            &ClockConfig::default(),
+            cfg.rate,
+            r.duration(),
+            0.0,
+            seed,
+            "odom",
+        );
         let o = simulate_odometry(cfg, &r, &sched, seed);
         (r, o)
     }
 
     fn straight() -> RouteConfig {
-        RouteConfig { start: [1.0, 2.5, 0.0], laps: 1, segments: vec![Segment::Straight { length: 4.0 }], ..RouteConfig::default() }
+        RouteConfig {
+            start: [1.0, 2.5, 0.0],
+            laps: 1,
+            segments: vec![Segment::Straight { length: 4.0 }],
+            ..RouteConfig::default()
+        }
     }
 
     #[test]
     fn systematic_errors_give_the_predicted_drift() {
-        let cfg = OdometryConfig { slip_std: 0.0, ..OdometryConfig::default() };
+        let cfg = OdometryConfig {
+            slip_std: 0.0,
+            ..OdometryConfig::default()
+        };
         // Straight 4 m: each wheel reads its distance divided by (1 + radius error).
         let (_, o) = run(&straight(), &cfg, 1);
         let e = o.last().unwrap().pose;
-        let (dl, dr) = (4.0 / (1.0 + cfg.left_radius_error), 4.0 / (1.0 + cfg.right_radius_error));
+        let (dl, dr) = (
+            4.0 / (1.0 + cfg.left_radius_error),
+            4.0 / (1.0 + cfg.right_radius_error),
+        );
         let res = cfg.wheel_radius * TAU / cfg.ticks_per_rev as f64;
         // The odometry drives an arc of length (dl + dr)/2 turning (dr − dl)/b: its chord.
         let (len, turn) = ((dl + dr) / 2.0, (dr - dl) / cfg.wheelbase);
         let chord = 2.0 * len / turn * (turn / 2.0).sin();
         let dist = (e.x * e.x + e.y * e.y).sqrt();
         assert!((dist - chord).abs() < 2.0 * res, "{dist} vs {chord}");
-        assert!((e.theta - turn).abs() < 4.0 * res / cfg.wheelbase, "{}", e.theta);
+        assert!(
+            (e.theta - turn).abs() < 4.0 * res / cfg.wheelbase,
+            "{}",
+            e.theta
+        );
         // Spin 360°: the odometry turns (1 + wheelbase error) · mean(1/(1 + radius error)) times as far.
-        let spin = RouteConfig { laps: 1, segments: vec![Segment::Spin { angle_deg: 360.0 }], ..RouteConfig::default() };
+        let spin = RouteConfig {
+            laps: 1,
+            segments: vec![Segment::Spin { angle_deg: 360.0 }],
+            ..RouteConfig::default()
+        };
         let (_, o) = run(&spin, &cfg, 1);
-        let turned: f64 = o.windows(2).map(|p| calib_geom::normalize_angle(p[1].pose.theta - p[0].pose.theta)).sum();
-        let k = (1.0 + cfg.wheelbase_error) * 0.5 * (1.0 / (1.0 + cfg.left_radius_error) + 1.0 / (1.0 + cfg.right_radius_error));
-        assert!((turned - TAU * k).abs() < 4.0 * res / cfg.wheelbase, "{turned} vs {}", TAU * k);
+        let turned: f64 = o
+            .windows(2)
+            .map(|p| calib_geom::normalize_angle(p[1].pose.theta - p[0].pose.theta))
+            .sum();
+        let k = (1.0 + cfg.wheelbase_error)
+            * 0.5
+            * (1.0 / (1.0 + cfg.left_radius_error) + 1.0 / (1.0 + cfg.right_radius_error));
+        assert!(
+            (turned - TAU * k).abs() < 4.0 * res / cfg.wheelbase,
+            "{turned} vs {}",
+            TAU * k
+        );
     }
 
     #[test]
     fn slip_spreads_the_distance_error_as_configured() {
         // Gauss–Markov slip of std σ and time τ: distance error std ≈ v σ sqrt(τ T) (both wheels averaged).
-        let cfg = OdometryConfig { left_radius_error: 0.0, right_radius_error: 0.0, wheelbase_error: 0.0, ..OdometryConfig::default() };
+        let cfg = OdometryConfig {
+            left_radius_error: 0.0,
+            right_radius_error: 0.0,
+            wheelbase_error: 0.0,
+            ..OdometryConfig::default()
+        };
         let (r, _) = run(&straight(), &cfg, 0);
         let moving = r.states().iter().filter(|s| s.v > 0.0).count() as f64 * ROUTE_DT;
         let errors: Vec<f64> = (0..24)
@@ -135,6 +196,9 @@ mod tests {
         let sd = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
         // Effective speed: the distance over the moving time.
         let predicted = (4.0 / moving) * cfg.slip_std * (cfg.slip_time * moving).sqrt();
-        assert!(sd > 0.5 * predicted && sd < 1.6 * predicted, "std {sd} predicted {predicted}");
+        assert!(
+            sd > 0.5 * predicted && sd < 1.6 * predicted,
+            "std {sd} predicted {predicted}"
+        );
     }
 }

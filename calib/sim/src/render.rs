@@ -18,6 +18,8 @@ pub struct RayTable {
     /// `(x, y, 1)` per pixel, row-major (undistorted normalized coordinates).
     pub rays: Vec<Vector3<f64>>,
     rows: Vec<(f64, f64)>,
+    /// Extent of all rays in normalized x and y (the field of view).
+    pub(crate) bounds: Rect,
 }
 
 impl RayTable {
@@ -26,17 +28,37 @@ impl RayTable {
         let rays = intr.rays();
         let rows = rays
             .chunks(intr.width as usize)
-            .map(|r| r.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| (lo.min(d.y), hi.max(d.y))))
+            .map(|r| {
+                r.iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| {
+                        (lo.min(d.y), hi.max(d.y))
+                    })
+            })
             .collect();
-        RayTable { intr: *intr, rays, rows }
+        let bounds = rays.iter().fold(
+            [
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ],
+            |b, d| [b[0].min(d.x), b[1].max(d.x), b[2].min(d.y), b[3].max(d.y)],
+        );
+        RayTable {
+            intr: *intr,
+            rays,
+            rows,
+            bounds,
+        }
     }
 }
 
 /// A block's bounding rectangle in normalized image coordinates: x min, x max, y min, y max.
-type Rect = [f64; 4];
+pub(crate) type Rect = [f64; 4];
 
-/// What a camera at `pose` (map ← optical) can see: the candidate blocks and their rectangles.
-fn cull(world: &World, pose: &Pose3) -> Vec<(usize, Rect)> {
+/// What a camera at `pose` (map ← optical) with field of view `fov` (normalized coordinates)
+/// can see: the blocks not wholly outside one side of the view frustum, with their rectangles.
+pub(crate) fn cull(world: &World, pose: &Pose3, fov: &Rect) -> Vec<(usize, Rect)> {
     let inv = pose.inverse();
     let mut out = Vec::new();
     for (i, b) in world.blocks.iter().enumerate() {
@@ -49,16 +71,39 @@ fn cull(world: &World, pose: &Pose3) -> Vec<(usize, Rect)> {
             inv.transform_point(&c.into()).coords
         });
         let corners: Vec<Vector3<f64>> = corners.collect();
-        if corners.iter().all(|c| c.z <= 1e-6) {
+        let outside = [
+            |c: &Vector3<f64>, _: &Rect| c.z <= 1e-6,
+            |c: &Vector3<f64>, f: &Rect| c.x < f[0] * c.z,
+            |c: &Vector3<f64>, f: &Rect| c.x > f[1] * c.z,
+            |c: &Vector3<f64>, f: &Rect| c.y < f[2] * c.z,
+            |c: &Vector3<f64>, f: &Rect| c.y > f[3] * c.z,
+        ];
+        if outside
+            .iter()
+            .any(|side| corners.iter().all(|c| side(c, fov)))
+        {
             continue;
         }
         let rect = if corners.iter().any(|c| c.z <= 1e-6) {
-            [f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY]
+            [
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+            ]
         } else {
-            corners.iter().fold([f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY], |r, c| {
-                let (x, y) = (c.x / c.z, c.y / c.z);
-                [r[0].min(x), r[1].max(x), r[2].min(y), r[3].max(y)]
-            })
+            corners.iter().fold(
+                [
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                ],
+                |r, c| {
+                    let (x, y) = (c.x / c.z, c.y / c.z);
+                    [r[0].min(x), r[1].max(x), r[2].min(y), r[3].max(y)]
+                },
+            )
         };
         out.push((i, rect));
     }
@@ -67,68 +112,118 @@ fn cull(world: &World, pose: &Pose3) -> Vec<(usize, Rect)> {
 
 /// Casts every pixel's ray of a camera at `pose` (map ← optical frame) and maps each hit with
 /// `pixel(hit, ray, row_rng)` into one output row; rows run in parallel.
-fn cast_rows<T: Send, R>(
+fn cast_rows<T: Send + Copy + Default, R>(
     world: &World,
     pose: &Pose3,
     table: &RayTable,
     row_rng: impl Fn(usize) -> R + Sync,
-    pixel: impl Fn(Option<Hit>, &Vector3<f64>, &mut R) -> T + Sync,
+    pixel: impl Fn(Option<Hit>, &Vector3<f64>, &Vector3<f64>, &mut R) -> T + Sync,
 ) -> Vec<T> {
-    let candidates = cull(world, pose);
+    let candidates = cull(world, pose, &table.bounds);
     let origin = pose.translation.vector;
     let rot = pose.rotation.to_rotation_matrix();
     let w = table.intr.width as usize;
-    let rows: Vec<Vec<T>> = table
-        .rays
-        .par_chunks(w)
+    let mut out = vec![T::default(); table.rays.len()];
+    out.par_chunks_mut(w)
+        .zip(table.rays.par_chunks(w))
         .enumerate()
-        .map(|(row, rays)| {
+        .for_each(|(row, (out, rays))| {
             let (ylo, yhi) = table.rows[row];
-            let here: Vec<(usize, Rect)> = candidates.iter().filter(|(_, r)| r[2] <= yhi && r[3] >= ylo).copied().collect();
+            let here: Vec<(usize, Rect)> = candidates
+                .iter()
+                .filter(|(_, r)| r[2] <= yhi && r[3] >= ylo)
+                .copied()
+                .collect();
             let mut rng = row_rng(row);
-            rays.iter()
-                .map(|ray| {
-                    let dir = rot * ray;
-                    let blocks = here.iter().filter(|(_, r)| ray.x >= r[0] && ray.x <= r[1] && ray.y >= r[2] && ray.y <= r[3]);
-                    let hit = world.cast_among(&origin, &dir, blocks.map(|(i, _)| *i));
-                    pixel(hit, ray, &mut rng)
-                })
-                .collect()
-        })
-        .collect();
-    rows.into_iter().flatten().collect()
+            for (o, ray) in out.iter_mut().zip(rays) {
+                let dir = rot * ray;
+                let blocks = here.iter().filter(|(_, r)| {
+                    ray.x >= r[0] && ray.x <= r[1] && ray.y >= r[2] && ray.y <= r[3]
+                });
+                let hit = world.cast_among(&origin, &dir, blocks.map(|(i, _)| *i));
+                *o = pixel(hit, ray, &dir, &mut rng);
+            }
+        });
+    out
 }
 
 /// The surface seen by every pixel of a camera at `pose` (map ← optical frame); the hit's `t` is
 /// the z depth in the optical frame.
 pub fn cast_image(world: &World, pose: &Pose3, table: &RayTable) -> Vec<Option<Hit>> {
-    cast_rows(world, pose, table, |_| (), |hit, _, _| hit)
+    cast_rows(world, pose, table, |_| (), |hit, _, _, _| hit)
 }
 
 /// An rgb8 color image of a camera at `pose` (map ← optical frame): surface colour, lighting and
 /// sensor noise of std `noise` grey levels, seeded per row from (`seed`, `stream`, `frame`).
-pub fn render_color(world: &World, pose: &Pose3, table: &RayTable, noise: f32, seed: u64, stream: &str, frame: u64) -> Vec<u8> {
+pub fn render_color(
+    world: &World,
+    pose: &Pose3,
+    table: &RayTable,
+    noise: f32,
+    seed: u64,
+    stream: &str,
+    frame: u64,
+) -> Vec<u8> {
     let f = table.intr.fx.min(table.intr.fy);
     let px: Vec<[u8; 3]> = cast_rows(
         world,
         pose,
         table,
         |row| rng_for(seed, stream, (frame << 20) | row as u64),
-        |hit, ray, rng| {
-            let c = match hit {
-                Some(h) => {
-                    let dir = pose.rotation * ray;
-                    let range = h.t * ray.norm();
-                    let cos = (h.normal.dot(&dir) / dir.norm()).abs().max(0.1);
-                    world.shade(&h, range / (f * cos))
-                }
-                None => [0.0; 3],
-            };
+        |hit, ray, dir, rng| {
             let n = pixel_noise3(rng, noise);
-            [0, 1, 2].map(|k| (c[k] + n[k]).round().clamp(0.0, 255.0) as u8)
+            let Some(h) = hit else { return [0; 3] };
+            // Footprint of the pixel on the surface: range / (f · cos incidence), with
+            // |dir| = |ray| and the axis-aligned normal: t · |ray|² / (f · |dir[axis]|).
+            let r2 = ray.norm_squared();
+            let footprint = h.t * r2 / (f * dir[h.axis].abs().max(0.1 * r2.sqrt()));
+            let c = world.shade(&h, footprint);
+            // `as u8` saturates: the clamp to 0–255 is free.
+            [
+                (c[0] + n[0] + 0.5) as u8,
+                (c[1] + n[1] + 0.5) as u8,
+                (c[2] + n[2] + 0.5) as u8,
+            ]
         },
     );
     px.into_iter().flatten().collect()
+}
+
+/// Resamples an rgb8 image rendered with `from = to.scaled(s)` to the intrinsics `to`
+/// (bilinear; pixel u of `to` is pixel (u + 0.5)·s − 0.5 of `from`).
+pub fn upsample(rgb: &[u8], from: &Intrinsics, to: &Intrinsics) -> Vec<u8> {
+    let (fw, fh) = (from.width as usize, from.height as usize);
+    // Source index pairs and weights, once per column and per row.
+    let taps = |n: usize, src: usize| -> Vec<(usize, usize, f32)> {
+        let s = src as f64 / n as f64;
+        (0..n)
+            .map(|i| {
+                let x = ((i as f64 + 0.5) * s - 0.5).clamp(0.0, (src - 1) as f64);
+                let x0 = x as usize;
+                (x0, (x0 + 1).min(src - 1), (x - x0 as f64) as f32)
+            })
+            .collect()
+    };
+    let (cols, rows) = (taps(to.width as usize, fw), taps(to.height as usize, fh));
+    let mut out = vec![0u8; 3 * (to.width * to.height) as usize];
+    out.par_chunks_mut(3 * to.width as usize)
+        .zip(&rows)
+        .for_each(|(line, &(y0, y1, ay))| {
+            let (r0, r1) = (
+                &rgb[3 * y0 * fw..3 * (y0 + 1) * fw],
+                &rgb[3 * y1 * fw..3 * (y1 + 1) * fw],
+            );
+            for (px, &(x0, x1, ax)) in line.chunks_exact_mut(3).zip(&cols) {
+                for k in 0..3 {
+                    let (a, b) = (r0[3 * x0 + k] as f32, r0[3 * x1 + k] as f32);
+                    let (c, d) = (r1[3 * x0 + k] as f32, r1[3 * x1 + k] as f32);
+                    let top = a + (b - a) * ax;
+                    let bot = c + (d - c) * ax;
+                    px[k] = (top + (bot - top) * ay + 0.5) as u8;
+                }
+            }
+        });
+    out
 }
 
 #[cfg(test)]
@@ -141,12 +236,28 @@ mod tests {
     #[test]
     fn culled_casts_equal_full_casts() {
         let mut cfg = RoomConfig::default();
-        cfg.boxes.push(BoxItem { min: [4.0, 1.0, 0.0], max: [4.6, 3.0, 1.5], ..Default::default() });
-        cfg.boxes.push(BoxItem { min: [2.6, 1.0, 0.0], max: [2.9, 1.3, 0.4], ..Default::default() });
-        let world = World::build(&cfg, &TextureConfig { dir: None, featureless: true }).unwrap();
+        cfg.boxes.push(BoxItem {
+            min: [4.0, 1.0, 0.0],
+            max: [4.6, 3.0, 1.5],
+            ..Default::default()
+        });
+        cfg.boxes.push(BoxItem {
+            min: [2.6, 1.0, 0.0],
+            max: [2.9, 1.3, 0.4],
+            ..Default::default()
+        });
+        let world = World::build(
+            &cfg,
+            &TextureConfig {
+                dir: None,
+                featureless: true,
+            },
+        )
+        .unwrap();
         let intr = Device::new(DeviceModel::Kinect2, 1.0, 1.0).depth;
         let table = RayTable::new(&intr);
-        let pose = Pose3::from_parts(Translation3::new(2.0, 2.0, 1.0), optical_rotation()) * calib_geom::pose_from_xyz_rpy([0.0; 3], [0.3, -0.2, 0.1]);
+        let pose = Pose3::from_parts(Translation3::new(2.0, 2.0, 1.0), optical_rotation())
+            * calib_geom::pose_from_xyz_rpy([0.0; 3], [0.3, -0.2, 0.1]);
         let fast = cast_image(&world, &pose, &table);
         let rot = pose.rotation;
         for (i, ray) in table.rays.iter().enumerate().step_by(7) {

@@ -17,7 +17,7 @@ pub struct CameraRig {
     pub cfg: CameraConfig,
     /// Its device model (color already scaled).
     pub device: Device,
-    /// Pixel rays of the color imager.
+    /// Pixel rays of the color rendering (the color imager at `color_render_scale`).
     pub color_rays: RayTable,
     /// Pixel rays of the depth imager.
     pub depth_rays: RayTable,
@@ -59,11 +59,15 @@ impl Rig {
             .cameras
             .iter()
             .map(|c| {
-                let device = Device::new(c.model, color_scale.unwrap_or(c.color_scale), c.depth_noise_scale);
+                let device = Device::new(
+                    c.model,
+                    color_scale.unwrap_or(c.color_scale),
+                    c.depth_noise_scale,
+                );
                 let mount = c.mount.pose();
                 CameraRig {
                     cfg: c.clone(),
-                    color_rays: RayTable::new(&device.color),
+                    color_rays: RayTable::new(&device.color.scaled(c.color_render_scale)),
                     depth_rays: RayTable::new(&device.depth),
                     nominal: nominal_mount(&mount, nominal, seed, &frame::camera_link(&c.name)),
                     mount,
@@ -71,11 +75,21 @@ impl Rig {
                 }
             })
             .collect();
-        Rig { laser, laser_nominal: laser.map(|l| nominal_mount(&l, nominal, seed, frame::LASER)), cameras }
+        Rig {
+            laser,
+            laser_nominal: laser.map(|l| nominal_mount(&l, nominal, seed, frame::LASER)),
+            cameras,
+        }
     }
 
     /// The ground truth of a drive with this rig.
-    pub fn ground_truth(&self, scenario: &Scenario, seed: u64, epoch_ns: u64, duration: f64) -> GroundTruth {
+    pub fn ground_truth(
+        &self,
+        scenario: &Scenario,
+        seed: u64,
+        epoch_ns: u64,
+        duration: f64,
+    ) -> GroundTruth {
         let mut mounts = BTreeMap::new();
         let mut nominal = BTreeMap::new();
         let mut clocks = BTreeMap::from([("odom".to_string(), scenario.odometry.clock.clone())]);
@@ -88,8 +102,14 @@ impl Rig {
         for c in &self.cameras {
             let name = &c.cfg.name;
             mounts.insert(frame::camera_link(name), FramePose::from_pose(&c.mount));
-            mounts.insert(frame::color_optical(name), FramePose::from_pose(&c.base_to_color()));
-            mounts.insert(frame::depth_optical(name), FramePose::from_pose(&c.base_to_depth()));
+            mounts.insert(
+                frame::color_optical(name),
+                FramePose::from_pose(&c.base_to_color()),
+            );
+            mounts.insert(
+                frame::depth_optical(name),
+                FramePose::from_pose(&c.base_to_depth()),
+            );
             nominal.insert(frame::camera_link(name), FramePose::from_pose(&c.nominal));
             clocks.insert(name.clone(), c.cfg.clock.clone());
             intrinsics.insert(format!("{name}/color"), c.device.color);
@@ -121,7 +141,10 @@ impl Rig {
     /// link → optical frames as its device publishes them.
     pub fn tf_static(&self, stamp: Time) -> TFMessage {
         let tf = |parent: &str, child: String, p: &Pose3| TransformStamped {
-            header: Header { stamp, frame_id: parent.to_string() },
+            header: Header {
+                stamp,
+                frame_id: parent.to_string(),
+            },
             child_frame_id: child,
             transform: Transform::from_iso(p),
         };
@@ -132,8 +155,16 @@ impl Rig {
         for c in &self.cameras {
             let link = frame::camera_link(&c.cfg.name);
             transforms.push(tf(frame::BASE_LINK, link.clone(), &c.nominal));
-            transforms.push(tf(&link, frame::color_optical(&c.cfg.name), &c.device.link_to_color));
-            transforms.push(tf(&link, frame::depth_optical(&c.cfg.name), &c.device.link_to_depth));
+            transforms.push(tf(
+                &link,
+                frame::color_optical(&c.cfg.name),
+                &c.device.link_to_color,
+            ));
+            transforms.push(tf(
+                &link,
+                frame::depth_optical(&c.cfg.name),
+                &c.device.link_to_depth,
+            ));
         }
         TFMessage { transforms }
     }

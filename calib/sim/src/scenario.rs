@@ -9,7 +9,14 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Names of the built-in scenarios (files in `calib/sim/scenarios/`).
-pub const BUILTIN_NAMES: &[&str] = &["thesis", "straight", "spin", "featureless", "floor_only", "short"];
+pub const BUILTIN_NAMES: &[&str] = &[
+    "thesis",
+    "straight",
+    "spin",
+    "featureless",
+    "floor_only",
+    "short",
+];
 
 fn builtin_text(name: &str) -> Option<&'static str> {
     Some(match name {
@@ -25,9 +32,16 @@ fn builtin_text(name: &str) -> Option<&'static str> {
 
 /// The TOML table of `text` with its `extends` chain merged in.
 fn resolve(text: &str, origin: &str, depth: usize) -> Result<toml::Table> {
-    let mut table: toml::Table = text.parse().map_err(|source| SimError::Toml { origin: origin.into(), source })?;
-    let Some(base) = table.remove("extends") else { return Ok(table) };
-    let name = base.as_str().ok_or_else(|| invalid("extends", "must be the name of a built-in scenario"))?;
+    let mut table: toml::Table = text.parse().map_err(|source| SimError::Toml {
+        origin: origin.into(),
+        source,
+    })?;
+    let Some(base) = table.remove("extends") else {
+        return Ok(table);
+    };
+    let name = base
+        .as_str()
+        .ok_or_else(|| invalid("extends", "must be the name of a built-in scenario"))?;
     if depth > 4 {
         return Err(invalid("extends", "chain longer than 4"));
     }
@@ -104,14 +118,23 @@ impl Scenario {
     /// by key, any other value (arrays included) replaces the built-in's.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
         let table = resolve(text, origin, 0)?;
-        let s: Scenario = toml::Value::Table(table).try_into().map_err(|source| SimError::Toml { origin: origin.into(), source })?;
+        let s: Scenario =
+            toml::Value::Table(table)
+                .try_into()
+                .map_err(|source| SimError::Toml {
+                    origin: origin.into(),
+                    source,
+                })?;
         s.validate()?;
         Ok(s)
     }
 
     /// Reads a scenario file.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| SimError::Read { path: path.into(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| SimError::Read {
+            path: path.into(),
+            source,
+        })?;
         Self::from_toml(&text, &path.display().to_string())
     }
 
@@ -155,7 +178,10 @@ impl Scenario {
             positive("laser.rate", l.rate)?;
             positive("laser.increment_deg", l.increment_deg)?;
             if l.angle_max_deg <= l.angle_min_deg {
-                return Err(invalid("laser.angle_max_deg", "must exceed laser.angle_min_deg"));
+                return Err(invalid(
+                    "laser.angle_max_deg",
+                    "must exceed laser.angle_min_deg",
+                ));
             }
             if l.range_max <= l.range_min {
                 return Err(invalid("laser.range_max", "must exceed laser.range_min"));
@@ -164,16 +190,33 @@ impl Scenario {
         let mut names = std::collections::BTreeSet::new();
         for (i, c) in self.cameras.iter().enumerate() {
             let f = |k: &str| format!("cameras[{i}].{k}");
-            if c.name.is_empty() || !c.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_') {
-                return Err(invalid(f("name"), format!("{:?} must be a non-empty [A-Za-z0-9_] name", c.name)));
+            if c.name.is_empty()
+                || !c
+                    .name
+                    .chars()
+                    .all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
+            {
+                return Err(invalid(
+                    f("name"),
+                    format!("{:?} must be a non-empty [A-Za-z0-9_] name", c.name),
+                ));
             }
             if !names.insert(c.name.clone()) {
                 return Err(invalid(f("name"), format!("{:?} is used twice", c.name)));
             }
             positive(&f("color_rate"), c.color_rate)?;
             positive(&f("depth_rate"), c.depth_rate)?;
+            if !(c.color_render_scale > 0.0 && c.color_render_scale <= 1.0) {
+                return Err(invalid(
+                    f("color_render_scale"),
+                    format!("must be in (0, 1], got {}", c.color_render_scale),
+                ));
+            }
             if !(c.color_scale > 0.0 && c.color_scale <= 1.0) {
-                return Err(invalid(f("color_scale"), format!("must be in (0, 1], got {}", c.color_scale)));
+                return Err(invalid(
+                    f("color_scale"),
+                    format!("must be in (0, 1], got {}", c.color_scale),
+                ));
             }
         }
         Ok(())
@@ -220,13 +263,27 @@ pub struct RoomConfig {
 
 impl Default for RoomConfig {
     fn default() -> Self {
-        let photo = |f: &str| Surface { texture: f.into(), tile: 0.7 };
+        let photo = |f: &str| Surface {
+            texture: f.into(),
+            tile: 0.7,
+        };
         Self {
             size: [6.0, 5.0],
             height: 2.6,
-            walls: [photo("astronaut.png"), photo("coffee.png"), photo("chelsea.png"), photo("motorcycle_left.png")],
-            floor: Surface { texture: "brick.png".into(), tile: 0.6 },
-            ceiling: Surface { texture: "gravel.png".into(), tile: 0.8 },
+            walls: [
+                photo("astronaut.png"),
+                photo("coffee.png"),
+                photo("chelsea.png"),
+                photo("motorcycle_left.png"),
+            ],
+            floor: Surface {
+                texture: "brick.png".into(),
+                tile: 0.6,
+            },
+            ceiling: Surface {
+                texture: "gravel.png".into(),
+                tile: 0.8,
+            },
             doors: Vec::new(),
             boxes: Vec::new(),
             tables: Vec::new(),
@@ -247,7 +304,10 @@ pub struct Surface {
 
 impl Default for Surface {
     fn default() -> Self {
-        Self { texture: "brick.png".into(), tile: 0.7 }
+        Self {
+            texture: "brick.png".into(),
+            tile: 0.7,
+        }
     }
 }
 
@@ -269,7 +329,16 @@ pub struct Door {
 
 impl Default for Door {
     fn default() -> Self {
-        Self { wall: "south".into(), offset: 1.0, width: 0.9, height: 2.0, surface: Surface { texture: "page.png".into(), tile: 0.9 } }
+        Self {
+            wall: "south".into(),
+            offset: 1.0,
+            width: 0.9,
+            height: 2.0,
+            surface: Surface {
+                texture: "page.png".into(),
+                tile: 0.9,
+            },
+        }
     }
 }
 
@@ -287,7 +356,14 @@ pub struct BoxItem {
 
 impl Default for BoxItem {
     fn default() -> Self {
-        Self { min: [0.0; 3], max: [0.5; 3], surface: Surface { texture: "text.png".into(), tile: 0.5 } }
+        Self {
+            min: [0.0; 3],
+            max: [0.5; 3],
+            surface: Surface {
+                texture: "text.png".into(),
+                tile: 0.5,
+            },
+        }
     }
 }
 
@@ -307,7 +383,15 @@ pub struct Table {
 
 impl Default for Table {
     fn default() -> Self {
-        Self { center: [1.0, 1.0], size: [1.2, 0.7], height: 0.75, surface: Surface { texture: "coins.png".into(), tile: 0.5 } }
+        Self {
+            center: [1.0, 1.0],
+            size: [1.2, 0.7],
+            height: 0.75,
+            surface: Surface {
+                texture: "coins.png".into(),
+                tile: 0.5,
+            },
+        }
     }
 }
 
@@ -386,14 +470,22 @@ impl Default for RouteConfig {
 /// A figure eight: two circles of `radius` whose centres are `2·half_spacing` apart, joined by
 /// straight crossings through the start point; turns right around one circle, left around the other.
 pub fn figure_eight(radius: f64, half_spacing: f64) -> Vec<Segment> {
-    let leg = (half_spacing * half_spacing - radius * radius).max(0.0).sqrt();
+    let leg = (half_spacing * half_spacing - radius * radius)
+        .max(0.0)
+        .sqrt();
     let alpha = (radius / half_spacing).clamp(-1.0, 1.0).asin().to_degrees();
     let turn = 180.0 + 2.0 * alpha;
     vec![
         Segment::Straight { length: leg },
-        Segment::Arc { radius, angle_deg: -turn },
+        Segment::Arc {
+            radius,
+            angle_deg: -turn,
+        },
         Segment::Straight { length: 2.0 * leg },
-        Segment::Arc { radius, angle_deg: turn },
+        Segment::Arc {
+            radius,
+            angle_deg: turn,
+        },
         Segment::Straight { length: leg },
     ]
 }
@@ -416,7 +508,13 @@ pub struct ClockConfig {
 
 impl Default for ClockConfig {
     fn default() -> Self {
-        Self { offset: 0.0, latency: 0.02, jitter: 0.003, period_jitter: 0.0005, drop_rate: 0.0 }
+        Self {
+            offset: 0.0,
+            latency: 0.02,
+            jitter: 0.003,
+            period_jitter: 0.0005,
+            drop_rate: 0.0,
+        }
     }
 }
 
@@ -476,7 +574,11 @@ impl Default for OdometryConfig {
             wheelbase_error: 0.015,
             slip_std: 0.01,
             slip_time: 0.5,
-            clock: ClockConfig { latency: 0.005, jitter: 0.001, ..ClockConfig::default() },
+            clock: ClockConfig {
+                latency: 0.005,
+                jitter: 0.001,
+                ..ClockConfig::default()
+            },
         }
     }
 }
@@ -510,7 +612,10 @@ pub struct LaserConfig {
 impl Default for LaserConfig {
     fn default() -> Self {
         Self {
-            mount: Mount { xyz: [0.20, 0.0, 0.30], rpy_deg: [0.0; 3] },
+            mount: Mount {
+                xyz: [0.20, 0.0, 0.30],
+                rpy_deg: [0.0; 3],
+            },
             angle_min_deg: -135.0,
             angle_max_deg: 135.0,
             increment_deg: 0.25,
@@ -519,7 +624,11 @@ impl Default for LaserConfig {
             range_max: 30.0,
             range_std: 0.01,
             dropout: 0.005,
-            clock: ClockConfig { offset: 0.0, latency: 0.015, ..ClockConfig::default() },
+            clock: ClockConfig {
+                offset: 0.0,
+                latency: 0.015,
+                ..ClockConfig::default()
+            },
         }
     }
 }
@@ -542,6 +651,10 @@ pub struct CameraConfig {
     pub depth_rate: f64,
     /// Scale of the color resolution and intrinsics (0, 1], for fast tests. Default 1.
     pub color_scale: f64,
+    /// Color images are ray cast at this fraction of their resolution and resampled to it
+    /// (bilinear): a speed/detail trade-off that also softens like lens and demosaicing blur.
+    /// Default 1 (one ray per pixel).
+    pub color_render_scale: f64,
     /// Multiplier of the device's depth noise. Default 1.
     pub depth_noise_scale: f64,
     /// The device clock (color and depth share it).
@@ -558,8 +671,14 @@ impl Default for CameraConfig {
             color_rate: 15.0,
             depth_rate: 15.0,
             color_scale: 1.0,
+            color_render_scale: 1.0,
             depth_noise_scale: 1.0,
-            clock: ClockConfig { offset: 0.0, latency: 0.04, jitter: 0.005, ..ClockConfig::default() },
+            clock: ClockConfig {
+                offset: 0.0,
+                latency: 0.04,
+                jitter: 0.005,
+                ..ClockConfig::default()
+            },
         }
     }
 }
@@ -592,6 +711,9 @@ pub struct NominalConfig {
 
 impl Default for NominalConfig {
     fn default() -> Self {
-        Self { translation_std: 0.02, rotation_std_deg: 2.0 }
+        Self {
+            translation_std: 0.02,
+            rotation_std_deg: 2.0,
+        }
     }
 }

@@ -23,15 +23,22 @@ impl Level {
         self.px[y * self.w + x]
     }
 
-    /// Bilinear lookup with wrap-around; `x`, `y` in texels.
-    fn bilinear(&self, x: f64, y: f64) -> [f32; 3] {
-        let (x, y) = (x - 0.5, y - 0.5);
-        let (fx, fy) = (x.floor(), y.floor());
+    /// Bilinear lookup with wrap-around at fractions (`fu`, `fv`) ∈ [0, 1) of the image.
+    fn bilinear(&self, fu: f64, fv: f64) -> [f32; 3] {
+        let x = fu * self.w as f64 - 0.5;
+        let y = fv * self.h as f64 - 0.5;
+        let (fx, fy) = (fast_floor(x), fast_floor(y));
         let (ax, ay) = ((x - fx) as f32, (y - fy) as f32);
-        let x0 = (fx as i64).rem_euclid(self.w as i64) as usize;
-        let y0 = (fy as i64).rem_euclid(self.h as i64) as usize;
-        let (x1, y1) = ((x0 + 1) % self.w, (y0 + 1) % self.h);
-        let (a, b, c, d) = (self.at(x0, y0), self.at(x1, y0), self.at(x0, y1), self.at(x1, y1));
+        let x0 = if fx < 0.0 { self.w - 1 } else { fx as usize };
+        let y0 = if fy < 0.0 { self.h - 1 } else { fy as usize };
+        let x1 = if x0 + 1 == self.w { 0 } else { x0 + 1 };
+        let y1 = if y0 + 1 == self.h { 0 } else { y0 + 1 };
+        let (a, b, c, d) = (
+            self.at(x0, y0),
+            self.at(x1, y0),
+            self.at(x0, y1),
+            self.at(x1, y1),
+        );
         let mut out = [0.0; 3];
         for k in 0..3 {
             let top = a[k] + (b[k] - a[k]) * ax;
@@ -63,7 +70,10 @@ impl Level {
 impl Texture {
     /// A texture from `w × h` RGB8 pixels, row-major.
     pub fn from_rgb8(w: usize, h: usize, data: &[u8]) -> Texture {
-        let px = data.chunks_exact(3).map(|p| [p[0] as f32, p[1] as f32, p[2] as f32]).collect();
+        let px = data
+            .chunks_exact(3)
+            .map(|p| [p[0] as f32, p[1] as f32, p[2] as f32])
+            .collect();
         let mut levels = vec![Level { w, h, px }];
         while levels.last().is_some_and(|l| l.w > 1 || l.h > 1) {
             let next = levels.last().map(Level::halved).expect("non-empty");
@@ -74,12 +84,22 @@ impl Texture {
 
     /// Reads a PNG or JPEG file.
     pub fn load(path: &Path) -> Result<Texture> {
-        let img = image::open(path).map_err(|e| SimError::Texture { path: path.into(), reason: e.to_string() })?;
+        let img = image::open(path).map_err(|e| SimError::Texture {
+            path: path.into(),
+            reason: e.to_string(),
+        })?;
         let rgb = img.to_rgb8();
         if rgb.width() < 2 || rgb.height() < 2 {
-            return Err(SimError::Texture { path: path.into(), reason: "image smaller than 2×2 pixels".into() });
+            return Err(SimError::Texture {
+                path: path.into(),
+                reason: "image smaller than 2×2 pixels".into(),
+            });
         }
-        Ok(Texture::from_rgb8(rgb.width() as usize, rgb.height() as usize, rgb.as_raw()))
+        Ok(Texture::from_rgb8(
+            rgb.width() as usize,
+            rgb.height() as usize,
+            rgb.as_raw(),
+        ))
     }
 
     /// A 256 × 256 seeded pattern of coloured blobs over value noise: rich in corners, like a photo.
@@ -87,7 +107,10 @@ impl Texture {
         let n = 256usize;
         let mut data = vec![0u8; n * n * 3];
         let hash = |x: i64, y: i64, k: u64| {
-            let mut z = (x as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ (y as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f) ^ seed ^ k;
+            let mut z = (x as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15)
+                ^ (y as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f)
+                ^ seed
+                ^ k;
             z = (z ^ (z >> 31)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
             ((z ^ (z >> 29)) & 0xffff) as f64 / 65535.0
         };
@@ -99,7 +122,8 @@ impl Texture {
                     for (k, ck) in c.iter_mut().enumerate() {
                         // Wrap cells so the texture tiles seamlessly.
                         let cells = n as i64 / cell;
-                        *ck += hash(cx % cells, cy % cells, octave * 3 + k as u64) * [0.55, 0.3, 0.15][octave as usize];
+                        *ck += hash(cx % cells, cy % cells, octave * 3 + k as u64)
+                            * [0.55, 0.3, 0.15][octave as usize];
                     }
                 }
                 for k in 0..3 {
@@ -124,9 +148,25 @@ impl Texture {
     /// whose footprint on the surface is `footprint` tile widths.
     pub fn sample(&self, u: f64, v: f64, footprint: f64) -> [f32; 3] {
         let texels = footprint * self.levels[0].w as f64;
-        let lvl = if texels > 1.0 { (texels.log2() as usize).min(self.levels.len() - 1) } else { 0 };
-        let l = &self.levels[lvl];
-        l.bilinear(u * l.w as f64, v * l.w as f64)
+        // floor(log2(texels)) from the float's exponent.
+        let lvl = if texels >= 2.0 {
+            (((texels.to_bits() >> 52) & 0x7ff) as usize - 1023).min(self.levels.len() - 1)
+        } else {
+            0
+        };
+        let v = v / self.aspect();
+        self.levels[lvl].bilinear(u - fast_floor(u), v - fast_floor(v))
+    }
+}
+
+/// `x.floor()` without a libm call (baseline x86-64 has no rounding instruction).
+#[inline]
+fn fast_floor(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t > x {
+        t - 1.0
+    } else {
+        t
     }
 }
 
@@ -149,7 +189,11 @@ pub fn texture_dir(cfg: &TextureConfig) -> Option<PathBuf> {
 pub fn load_named(dir: Option<&Path>, name: &str) -> Result<Texture> {
     match dir {
         Some(d) => Texture::load(&d.join(name)),
-        None => Ok(Texture::procedural(name.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3)))),
+        None => Ok(Texture::procedural(
+            name.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+                (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+            }),
+        )),
     }
 }
 
@@ -176,7 +220,9 @@ mod tests {
 
     #[test]
     fn bad_file_names_the_file() {
-        let e = Texture::load(Path::new("/nonexistent/wall.png")).unwrap_err().to_string();
+        let e = Texture::load(Path::new("/nonexistent/wall.png"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("/nonexistent/wall.png"), "{e}");
     }
 }

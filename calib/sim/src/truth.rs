@@ -34,7 +34,14 @@ impl FramePose {
     pub fn from_pose(p: &Pose3) -> Self {
         let t = p.translation.vector;
         let [roll, pitch, yaw] = rpy_of(p);
-        Self { x: t.x, y: t.y, z: t.z, roll, pitch, yaw }
+        Self {
+            x: t.x,
+            y: t.y,
+            z: t.z,
+            roll,
+            pitch,
+            yaw,
+        }
     }
 
     /// As a rigid transform.
@@ -88,12 +95,17 @@ pub struct GroundTruth {
 impl GroundTruth {
     /// The metadata record's key-value form.
     pub fn to_metadata(&self) -> BTreeMap<String, String> {
-        BTreeMap::from([(GROUND_TRUTH_KEY.to_string(), serde_json::to_string_pretty(self).expect("ground truth serializes"))])
+        BTreeMap::from([(
+            GROUND_TRUTH_KEY.to_string(),
+            serde_json::to_string_pretty(self).expect("ground truth serializes"),
+        )])
     }
 
     /// Parses the metadata record's key-value form.
     pub fn from_metadata(m: &BTreeMap<String, String>) -> Result<Self, String> {
-        let text = m.get(GROUND_TRUTH_KEY).ok_or_else(|| format!("no key {GROUND_TRUTH_KEY:?}"))?;
+        let text = m
+            .get(GROUND_TRUTH_KEY)
+            .ok_or_else(|| format!("no key {GROUND_TRUTH_KEY:?}"))?;
         serde_json::from_str(text).map_err(|e| format!("{GROUND_TRUTH_KEY}: {e}"))
     }
 
@@ -108,9 +120,15 @@ pub fn nominal_mount(truth: &Pose3, cfg: &NominalConfig, seed: u64, frame: &str)
     let mut rng = rng_for(seed, &format!("nominal.{frame}"), 0);
     let mut d = [0.0; 6];
     for (k, v) in d.iter_mut().enumerate() {
-        let std = if k < 3 { cfg.translation_std } else { cfg.rotation_std_deg.to_radians() };
+        let std = if k < 3 {
+            cfg.translation_std
+        } else {
+            cfg.rotation_std_deg.to_radians()
+        };
         *v = gauss_clipped(&mut rng, std, 2.5);
     }
     // Translation error along the parent's axes, rotation error about the child's.
-    pose_from_xyz_rpy([d[0], d[1], d[2]], [0.0; 3]) * truth * pose_from_xyz_rpy([0.0; 3], [d[3], d[4], d[5]])
+    pose_from_xyz_rpy([d[0], d[1], d[2]], [0.0; 3])
+        * truth
+        * pose_from_xyz_rpy([0.0; 3], [d[3], d[4], d[5]])
 }

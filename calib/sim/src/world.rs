@@ -68,7 +68,11 @@ impl World {
         let mut w = World {
             size: Vector3::new(cfg.size[0], cfg.size[1], cfg.height),
             blocks: Vec::new(),
-            light: cfg.light.map(Vector3::from).unwrap_or(Vector3::new(cfg.size[0] / 2.0, cfg.size[1] / 2.0, cfg.height - 0.05)),
+            light: cfg.light.map(Vector3::from).unwrap_or(Vector3::new(
+                cfg.size[0] / 2.0,
+                cfg.size[1] / 2.0,
+                cfg.height - 0.05,
+            )),
             room: [0; 6],
             materials: Vec::new(),
             textures: Vec::new(),
@@ -80,7 +84,8 @@ impl World {
             }
             let texture = if tex.featureless {
                 // Flat greys, a different shade per material so surfaces stay apart in colour.
-                w.textures.push(Texture::flat([150 + 12 * (w.materials.len() % 8) as u8; 3]));
+                w.textures
+                    .push(Texture::flat([150 + 12 * (w.materials.len() % 8) as u8; 3]));
                 w.textures.len() - 1
             } else if let Some(&i) = loaded.get(&s.texture) {
                 i
@@ -89,7 +94,10 @@ impl World {
                 loaded.insert(s.texture.clone(), w.textures.len() - 1);
                 w.textures.len() - 1
             };
-            w.materials.push(Material { texture, tile: s.tile });
+            w.materials.push(Material {
+                texture,
+                tile: s.tile,
+            });
             Ok(w.materials.len() - 1)
         };
         let [south, east, north, west] = &cfg.walls;
@@ -110,7 +118,12 @@ impl World {
                 "north" => ([a, sy - DOOR_DEPTH, 0.0], [b, sy, h]),
                 "west" => ([0.0, a, 0.0], [DOOR_DEPTH, b, h]),
                 "east" => ([sx - DOOR_DEPTH, a, 0.0], [sx, b, h]),
-                other => return Err(invalid(format!("room.doors[{i}].wall"), format!("{other:?} is not south, east, north or west"))),
+                other => {
+                    return Err(invalid(
+                        format!("room.doors[{i}].wall"),
+                        format!("{other:?} is not south, east, north or west"),
+                    ))
+                }
             };
             w.push_block(min, max, m, &format!("room.doors[{i}]"))?;
         }
@@ -123,18 +136,37 @@ impl World {
             let m = material(&mut w, &t.surface, &format!("{f}.surface"))?;
             let (hx, hy) = (t.size[0] / 2.0, t.size[1] / 2.0);
             let [cx, cy] = t.center;
-            w.push_block([cx - hx, cy - hy, t.height - TABLE_TOP], [cx + hx, cy + hy, t.height], m, &f)?;
+            w.push_block(
+                [cx - hx, cy - hy, t.height - TABLE_TOP],
+                [cx + hx, cy + hy, t.height],
+                m,
+                &f,
+            )?;
             for (sx, sy) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
                 let (lx, ly) = (cx + sx * (hx - TABLE_LEG), cy + sy * (hy - TABLE_LEG));
-                let (x0, x1) = if sx < 0.0 { (cx - hx, lx) } else { (lx, cx + hx) };
-                let (y0, y1) = if sy < 0.0 { (cy - hy, ly) } else { (ly, cy + hy) };
+                let (x0, x1) = if sx < 0.0 {
+                    (cx - hx, lx)
+                } else {
+                    (lx, cx + hx)
+                };
+                let (y0, y1) = if sy < 0.0 {
+                    (cy - hy, ly)
+                } else {
+                    (ly, cy + hy)
+                };
                 w.push_block([x0, y0, 0.0], [x1, y1, t.height - TABLE_TOP], m, &f)?;
             }
         }
         Ok(w)
     }
 
-    fn push_block(&mut self, min: [f64; 3], max: [f64; 3], material: usize, field: &str) -> Result<()> {
+    fn push_block(
+        &mut self,
+        min: [f64; 3],
+        max: [f64; 3],
+        material: usize,
+        field: &str,
+    ) -> Result<()> {
         let (min, max) = (Vector3::from(min), Vector3::from(max));
         if (0..3).any(|k| !(max[k] > min[k])) {
             return Err(invalid(field, format!("empty block {min:?}..{max:?}")));
@@ -153,7 +185,12 @@ impl World {
 
     /// The first surface along the ray, testing only the blocks `candidates` (and the room).
     /// `None` when the origin lies outside the room.
-    pub fn cast_among(&self, origin: &Vector3<f64>, dir: &Vector3<f64>, candidates: impl IntoIterator<Item = usize>) -> Option<Hit> {
+    pub fn cast_among(
+        &self,
+        origin: &Vector3<f64>,
+        dir: &Vector3<f64>,
+        candidates: impl IntoIterator<Item = usize>,
+    ) -> Option<Hit> {
         if (0..3).any(|k| !(origin[k] >= 0.0 && origin[k] <= self.size[k])) {
             return None;
         }
@@ -195,7 +232,13 @@ impl World {
         }
         let mut normal = Vector3::zeros();
         normal[axis] = -dir[axis].signum();
-        Some(Hit { t, point: origin + dir * t, normal, axis, material })
+        Some(Hit {
+            t,
+            point: origin + dir * t,
+            normal,
+            axis,
+            material,
+        })
     }
 
     /// Distance from `p` to the nearest modelled surface (walls, floor, ceiling, blocks).
@@ -209,7 +252,9 @@ impl World {
             let db = if outside.norm() > 0.0 {
                 outside.norm()
             } else {
-                (0..3).map(|k| (p[k] - b.min[k]).min(b.max[k] - p[k])).fold(f64::INFINITY, f64::min)
+                (0..3)
+                    .map(|k| (p[k] - b.min[k]).min(b.max[k] - p[k]))
+                    .fold(f64::INFINITY, f64::min)
             };
             d = d.min(db);
         }
@@ -246,8 +291,19 @@ mod tests {
 
     fn room() -> World {
         let mut cfg = RoomConfig::default();
-        cfg.boxes.push(BoxItem { min: [4.0, 1.0, 0.0], max: [5.0, 2.0, 0.8], ..Default::default() });
-        World::build(&cfg, &TextureConfig { dir: None, featureless: true }).unwrap()
+        cfg.boxes.push(BoxItem {
+            min: [4.0, 1.0, 0.0],
+            max: [5.0, 2.0, 0.8],
+            ..Default::default()
+        });
+        World::build(
+            &cfg,
+            &TextureConfig {
+                dir: None,
+                featureless: true,
+            },
+        )
+        .unwrap()
     }
 
     #[test]
@@ -260,20 +316,34 @@ mod tests {
         assert!((h.t - 1.75).abs() < 1e-12, "{}", h.t);
         let h = w.cast(&o, &Vector3::new(0.0, 0.0, -1.0)).unwrap();
         assert!((h.t - 0.5).abs() < 1e-12 && h.axis == 2);
-        let h = w.cast(&Vector3::new(1.0, 1.5, 1.0), &Vector3::new(1.0, 0.0, 0.0)).unwrap();
+        let h = w
+            .cast(&Vector3::new(1.0, 1.5, 1.0), &Vector3::new(1.0, 0.0, 0.0))
+            .unwrap();
         assert!((h.t - 5.0).abs() < 1e-12, "over the box");
-        assert!(w.cast(&Vector3::new(-1.0, 1.0, 1.0), &Vector3::new(1.0, 0.0, 0.0)).is_none());
+        assert!(w
+            .cast(&Vector3::new(-1.0, 1.0, 1.0), &Vector3::new(1.0, 0.0, 0.0))
+            .is_none());
     }
 
     #[test]
     fn distance_to_surface_is_zero_on_hits() {
         let w = room();
-        for d in [Vector3::new(0.3, 0.2, -0.1), Vector3::new(-0.7, 0.4, 0.3), Vector3::new(0.9, 0.1, 0.05)] {
+        for d in [
+            Vector3::new(0.3, 0.2, -0.1),
+            Vector3::new(-0.7, 0.4, 0.3),
+            Vector3::new(0.9, 0.1, 0.05),
+        ] {
             let h = w.cast(&Vector3::new(2.0, 2.5, 1.2), &d).unwrap();
             assert!(w.distance_to_surface(&h.point) < 1e-9);
         }
         assert!((w.distance_to_surface(&Vector3::new(3.0, 3.5, 1.0)) - 1.0).abs() < 1e-12);
-        assert!((w.distance_to_surface(&Vector3::new(4.5, 2.5, 0.5)) - 0.5).abs() < 1e-12, "beside the box");
-        assert!((w.distance_to_surface(&Vector3::new(4.5, 1.5, 0.7)) - 0.1).abs() < 1e-12, "inside the box");
+        assert!(
+            (w.distance_to_surface(&Vector3::new(4.5, 2.5, 0.5)) - 0.5).abs() < 1e-12,
+            "beside the box"
+        );
+        assert!(
+            (w.distance_to_surface(&Vector3::new(4.5, 1.5, 0.7)) - 0.1).abs() < 1e-12,
+            "inside the box"
+        );
     }
 }
