@@ -19,8 +19,12 @@ enum Command {
     Info(cmd::info::Args),
     /// Import a public log or dataset to a tape.
     Import(cmd::import::Args),
+    /// Poses on a tape (ground truth, odometry) as a TUM trajectory.
+    Export(cmd::export::Args),
     /// Trajectory metrics: ATE, RPE, the thesis's mean distance, reference points.
     Eval(cmd::eval::Args),
+    /// Warp a depth image into the color camera (check a calibration by eye).
+    Register(cmd::register::Args),
     /// A camera's mount from a robot trajectory and a camera trajectory (TUM files).
     Align(cmd::align::Args),
 }
@@ -29,7 +33,9 @@ fn main() -> anyhow::Result<()> {
     match Cli::parse().command {
         Command::Info(a) => cmd::info::run(a),
         Command::Import(a) => cmd::import::run(a),
+        Command::Export(a) => cmd::export::run(a),
         Command::Eval(a) => cmd::eval::run(a),
+        Command::Register(a) => cmd::register::run(a),
         Command::Align(a) => cmd::align::run(a),
     }
 }

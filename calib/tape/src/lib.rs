@@ -13,6 +13,7 @@ pub mod inspect;
 pub mod msg;
 mod qos;
 mod reader;
+pub mod trajectory;
 mod recover;
 pub mod topics;
 mod writer;

@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 /// The largest chunk the reader accepts (compressed or not), so a damaged length cannot make it
 /// allocate without bound.
-const MAX_RECORD: usize = 1 << 30;
+pub(crate) const MAX_RECORD: usize = 1 << 30;
 
 enum Bytes {
     Map(memmap2::Mmap),

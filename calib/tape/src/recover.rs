@@ -2,7 +2,8 @@
 //! a tape cut by a power loss keeps every message of every complete chunk.
 
 use mcap::records::{op, ChunkIndex, Record};
-use mcap::{read::ChunkReader, Channel, Schema};
+use mcap::{Channel, Schema};
+use std::io::Read;
 use std::borrow::Cow;
 use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
@@ -61,7 +62,7 @@ pub(crate) fn scan(bytes: &[u8]) -> Result<Scan, ScanError> {
             break;
         };
         let body = &bytes[pos + 9..end as usize];
-        let fail = |reason: String| (pos as u64, kind(opcode), reason);
+        let fail = |reason: String| -> ScanError { (pos as u64, kind(opcode), reason) };
         let record = mcap::parse_record(opcode, body).map_err(|e| fail(e.to_string()))?;
         match record {
             Record::Chunk { header, data } => {
@@ -77,9 +78,10 @@ pub(crate) fn scan(bytes: &[u8]) -> Result<Scan, ScanError> {
                     compressed_size: header.compressed_size,
                     uncompressed_size: header.uncompressed_size,
                 };
-                let inner = ChunkReader::new(header, &data).map_err(|e| fail(e.to_string()))?;
-                for r in inner {
-                    match r.map_err(|e| fail(format!("inside the chunk: {e}")))? {
+                let inner = decompress(&header, &data).map_err(&fail)?;
+                let records = records_in(&inner).map_err(|(at, why)| fail(format!("at byte {at} inside the chunk: {why}")))?;
+                for r in records {
+                    match r {
                         Record::Message { header, .. } => *s.counts.entry(header.channel_id).or_default() += 1,
                         other => add_definition(&mut s, &mut pending_channels, other),
                     }
@@ -122,4 +124,42 @@ fn link_channel(s: &mut Scan, c: mcap::records::Channel) {
         metadata: c.metadata,
     };
     s.channels.entry(c.id).or_insert_with(|| Arc::new(channel));
+}
+
+/// The uncompressed content of a chunk, refusing sizes past the reader's limit.
+fn decompress(header: &mcap::records::ChunkHeader, data: &[u8]) -> Result<Vec<u8>, String> {
+    let n = header.uncompressed_size;
+    if n > crate::reader::MAX_RECORD as u64 {
+        return Err(format!("the chunk declares {n} bytes uncompressed"));
+    }
+    let out = match header.compression.as_str() {
+        "" => data.to_vec(),
+        "zstd" => zstd::bulk::decompress(data, n as usize).map_err(|e| format!("zstd: {e}"))?,
+        "lz4" => {
+            let mut out = Vec::with_capacity(n as usize);
+            let dec = lz4::Decoder::new(data).map_err(|e| format!("lz4: {e}"))?;
+            dec.take(n + 1).read_to_end(&mut out).map_err(|e| format!("lz4: {e}"))?;
+            out
+        }
+        other => return Err(format!("unknown compression {other:?}")),
+    };
+    if out.len() as u64 != n {
+        return Err(format!("decompressed to {} bytes, the chunk declares {n}", out.len()));
+    }
+    Ok(out)
+}
+
+/// The records of a decompressed chunk, each bounded by the chunk.
+fn records_in(buf: &[u8]) -> Result<Vec<Record<'_>>, (usize, String)> {
+    let mut out = Vec::new();
+    let mut pos = 0;
+    while pos < buf.len() {
+        let frame = buf.get(pos..pos + 9).ok_or((pos, "a record header is cut".to_string()))?;
+        let len = u64::from_le_bytes(frame[1..9].try_into().expect("8 bytes"));
+        let end = usize::try_from(len).ok().and_then(|l| (pos + 9).checked_add(l)).filter(|&e| e <= buf.len());
+        let end = end.ok_or((pos, format!("a {} record of {len} bytes overruns the chunk", kind(frame[0]))))?;
+        out.push(mcap::parse_record(frame[0], &buf[pos + 9..end]).map_err(|e| (pos, e.to_string()))?);
+        pos = end;
+    }
+    Ok(out)
 }

@@ -26,14 +26,17 @@ pub enum Compression {
 pub struct TapeOptions {
     /// Chunk compression (default lz4).
     pub compression: Compression,
-    /// Target uncompressed chunk size in bytes (default 4 MiB). A power cut loses at most the
-    /// chunk being written.
+    /// Target uncompressed chunk size in bytes (default 4 MiB).
     pub chunk_size: u64,
+    /// Longest span of log time one chunk holds, in seconds (default 1 s): the chunk is then
+    /// closed and flushed to the file even if small, so a power cut loses at most this much of
+    /// a slow stream (laser and odometry alone) and at most `chunk_size` of a fast one.
+    pub max_chunk_span_s: f64,
 }
 
 impl Default for TapeOptions {
     fn default() -> Self {
-        Self { compression: Compression::Lz4, chunk_size: 4 << 20 }
+        Self { compression: Compression::Lz4, chunk_size: 4 << 20, max_chunk_span_s: 1.0 }
     }
 }
 
@@ -43,6 +46,8 @@ pub struct TapeWriter<W: Write + Seek = BufWriter<File>> {
     mcap: mcap::Writer<W>,
     channels: HashMap<String, (u16, &'static str, u32)>,
     schemas: HashMap<&'static str, u16>,
+    max_span_ns: u64,
+    chunk_start: Option<u64>,
 }
 
 impl TapeWriter<BufWriter<File>> {
@@ -68,7 +73,8 @@ impl<W: Write + Seek> TapeWriter<W> {
             .chunk_size(Some(options.chunk_size))
             .create(sink)
             .map_err(|source| TapeError::Write { path: path.into(), source })?;
-        Ok(Self { path: path.into(), mcap, channels: HashMap::new(), schemas: HashMap::new() })
+        let max_span_ns = (options.max_chunk_span_s.max(0.0) * 1e9) as u64;
+        Ok(Self { path: path.into(), mcap, channels: HashMap::new(), schemas: HashMap::new(), max_span_ns, chunk_start: None })
     }
 
     fn werr(&self) -> impl Fn(mcap::McapError) -> TapeError + '_ {
@@ -128,6 +134,14 @@ impl<W: Write + Seek> TapeWriter<W> {
     /// Writes an already CDR-encoded message of type `M`.
     pub fn write_raw<M: RosMessage>(&mut self, topic: &str, log_time_ns: u64, cdr: &[u8]) -> Result<(), TapeError> {
         let (channel_id, sequence) = self.channel_for::<M>(topic)?;
+        match self.chunk_start {
+            Some(t0) if log_time_ns.saturating_sub(t0) >= self.max_span_ns => {
+                self.flush()?;
+                self.chunk_start = Some(log_time_ns);
+            }
+            None => self.chunk_start = Some(log_time_ns),
+            _ => {}
+        }
         let header = mcap::records::MessageHeader { channel_id, sequence, log_time: log_time_ns, publish_time: log_time_ns };
         self.mcap.write_to_known_channel(&header, cdr).map_err(self.werr())
     }

@@ -93,7 +93,7 @@ fn damaged_tapes_give_errors_with_offsets_never_panics() {
     assert!(e.contains(&format!("at byte {second_chunk}")), "{e}");
     // Random damage anywhere: an error or fewer messages, never a panic.
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-    for round in 0..300 {
+    for round in 0..1000 {
         let mut b = full.clone();
         for _ in 0..rng.gen_range(1..8) {
             let i = rng.gen_range(0..b.len());
@@ -114,5 +114,35 @@ fn damaged_tapes_give_errors_with_offsets_never_panics() {
             }
         });
         assert!(r.is_ok(), "panic on damaged tape, round {round}");
+    }
+}
+
+#[test]
+fn a_slow_tape_cut_anywhere_loses_at_most_the_last_second() {
+    // Laser and odometry only: far below the chunk size, so chunks close by time.
+    let dir = calib_testdata::scratch("cut_slow_tape");
+    let path = dir.join("slow.mcap");
+    let mut w = calib_tape::TapeWriter::create(&path, TapeOptions::default()).unwrap();
+    for k in 0..1000u64 {
+        let t = k as f64 * 0.01;
+        w.write("/odom", k * 10_000_000, &common::odom(t)).unwrap();
+        if k % 4 == 0 {
+            w.write("/scan", k * 10_000_000, &common::scan(t, k as usize)).unwrap();
+        }
+    }
+    w.finish().unwrap();
+    let full = std::fs::read(&path).unwrap();
+    assert!(chunks_of(&full).len() >= 9, "one chunk a second");
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    for _ in 0..100 {
+        let cut = rng.gen_range(8..full.len());
+        let got = read_all(Path::new("slow.mcap"), full[..cut].to_vec()).unwrap();
+        // Everything logged more than a second before the last message kept was kept too.
+        let last = got.iter().map(|m| m.0).max().unwrap_or(0);
+        let fraction = cut as f64 / full.len() as f64;
+        let expected_at_least = (fraction * 10.0 - 2.0).max(0.0);
+        assert!(last as f64 * 1e-9 >= expected_at_least, "cut at {cut}: last kept {last}");
+        let odom_kept = got.iter().filter(|m| m.1 == "/odom").count() as u64;
+        assert_eq!(odom_kept, if got.is_empty() { 0 } else { last / 10_000_000 + 1 }, "no gaps in what is kept");
     }
 }

@@ -41,7 +41,7 @@ fn tape_reads_back_every_message_in_log_time_order() {
     for compression in [Compression::Lz4, Compression::Zstd, Compression::None] {
         let dir = calib_testdata::scratch(&format!("roundtrip_{compression:?}"));
         let path = dir.join("drive.mcap");
-        let written = common::write_drive(&path, 2.0, TapeOptions { compression, chunk_size: 256 << 10 });
+        let written = common::write_drive(&path, 2.0, TapeOptions { compression, chunk_size: 256 << 10, ..TapeOptions::default() });
         let tape = Tape::open(&path).unwrap();
         assert_eq!(tape.profile(), "ros2");
         assert!(tape.truncated().is_none());

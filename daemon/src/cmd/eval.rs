@@ -37,9 +37,10 @@ enum Metric {
     /// The thesis's mean distance between interpolated, time-synchronised positions (default
     /// alignment none, --max-diff 0.1).
     MeanDistance(Pair),
-    /// Error at floor marks reached during a drive (file of `name x y t` lines).
+    /// Error at floor marks reached during a drive: a tape's reference-point events, or a file
+    /// of `name x y t` lines.
     Points {
-        /// Reference points file.
+        /// A tape (`.mcap`, its /drive/events) or a reference points file.
         points: PathBuf,
         /// Trajectory to compare (TUM).
         trajectory: PathBuf,
@@ -154,7 +155,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             align,
             json,
         } => {
-            let marks = read_reference_points(&points)?;
+            let marks = if points.extension().is_some_and(|e| e == "mcap") {
+                points_of_tape(&points)?
+            } else {
+                read_reference_points(&points)?
+            };
             let cfg = ReferenceConfig {
                 marker_offset: [marker_offset[0], marker_offset[1], marker_offset[2]],
                 align,
@@ -211,4 +216,12 @@ fn emit(
         );
     }
     Ok(())
+}
+
+/// The reference-point events of a tape as reference points.
+fn points_of_tape(path: &Path) -> anyhow::Result<Vec<calib_metrics::ReferencePoint>> {
+    let tape = calib_tape::Tape::open(path)?;
+    let events = calib_tape::trajectory::reference_points(&tape)?;
+    anyhow::ensure!(!events.is_empty(), "{}: no reference-point events on {}", path.display(), calib_tape::topics::EVENTS);
+    Ok(events.into_iter().map(|(t, name, x, y)| calib_metrics::ReferencePoint { name, x, y, t }).collect())
 }

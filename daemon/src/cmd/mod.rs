@@ -2,5 +2,7 @@
 
 pub mod align;
 pub mod eval;
+pub mod export;
 pub mod import;
 pub mod info;
+pub mod register;
