@@ -4,20 +4,35 @@ use std::path::Path;
 use std::process::Command;
 
 fn calibctl(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_calibctl")).args(args).output().unwrap();
-    assert!(out.status.success(), "calibctl {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    let out = Command::new(env!("CARGO_BIN_EXE_calibctl"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "calibctl {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8(out.stdout).unwrap()
 }
 
 #[test]
 fn import_info_export_on_the_breezyslam_log() {
-    let Some(src) = calib_testdata::shared("laser/breezyslam-exp1.dat", "cli_import_info") else { return };
+    let Some(src) = calib_testdata::shared("laser/breezyslam-exp1.dat", "cli_import_info") else {
+        return;
+    };
     let dir = calib_testdata::scratch("cli_breezy");
     let tape = dir.join("b.mcap");
     let s = |p: &Path| p.to_str().unwrap().to_string();
     calibctl(&["import", "breezyslam", &s(&src), "-o", &s(&tape)]);
-    let info: serde_json::Value = serde_json::from_str(&calibctl(&["info", &s(&tape), "--json"])).unwrap();
-    let scan = info["topics"].as_array().unwrap().iter().find(|t| t["topic"] == "/scan").unwrap();
+    let info: serde_json::Value =
+        serde_json::from_str(&calibctl(&["info", &s(&tape), "--json"])).unwrap();
+    let scan = info["topics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|t| t["topic"] == "/scan")
+        .unwrap();
     assert_eq!(scan["count"], 756);
     assert_eq!(scan["frame_ids"][0], "laser");
     let rate = scan["rate_hz"].as_f64().unwrap();
@@ -28,15 +43,30 @@ fn import_info_export_on_the_breezyslam_log() {
     calibctl(&["export", &s(&tape), "--topic", "/odom", "-o", &s(&tum)]);
     assert_eq!(calib_geom::read_tum(&tum).unwrap().len(), 756);
     let text = calibctl(&["info", &s(&tape)]);
-    assert!(text.contains("/scan") && text.contains("sensor_msgs/msg/LaserScan"), "{text}");
+    assert!(
+        text.contains("/scan") && text.contains("sensor_msgs/msg/LaserScan"),
+        "{text}"
+    );
 
     // Cut the tape in the middle: info still reads it, and says where it ends.
     let bytes = std::fs::read(&tape).unwrap();
     let cut = dir.join("cut.mcap");
     std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
-    let info: serde_json::Value = serde_json::from_str(&calibctl(&["info", &s(&cut), "--json"])).unwrap();
-    assert!(info["truncated"].as_str().unwrap().contains("cut"), "{}", info["truncated"]);
-    let n = info["topics"].as_array().unwrap().iter().find(|t| t["topic"] == "/scan").unwrap()["count"].as_u64().unwrap();
+    let info: serde_json::Value =
+        serde_json::from_str(&calibctl(&["info", &s(&cut), "--json"])).unwrap();
+    assert!(
+        info["truncated"].as_str().unwrap().contains("cut"),
+        "{}",
+        info["truncated"]
+    );
+    let n = info["topics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|t| t["topic"] == "/scan")
+        .unwrap()["count"]
+        .as_u64()
+        .unwrap();
     assert!(n > 300 && n < 756, "{n} scans kept");
 }
 
@@ -45,8 +75,14 @@ fn a_file_that_is_not_a_tape_is_refused_by_name() {
     let dir = calib_testdata::scratch("cli_bad");
     let bad = dir.join("notes.mcap");
     std::fs::write(&bad, "not a tape").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_calibctl")).args(["info", bad.to_str().unwrap()]).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_calibctl"))
+        .args(["info", bad.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("notes.mcap: corrupt magic record at byte 0"), "{err}");
+    assert!(
+        err.contains("notes.mcap: corrupt magic record at byte 0"),
+        "{err}"
+    );
 }

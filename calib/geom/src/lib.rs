@@ -12,9 +12,9 @@ mod tum;
 
 pub use error::GeomError;
 pub use pose2::{normalize_angle, Pose2};
-pub use se3::{interpolate, se3_exp, se3_log, yaw_of, pose_from_xyz_rpy, rpy_of};
+pub use se3::{interpolate, pose_from_xyz_rpy, rpy_of, se3_exp, se3_log, yaw_of};
 pub use trajectory::{StampedPose, Trajectory};
-pub use tum::{read_tum, write_tum, parse_tum, format_tum};
+pub use tum::{format_tum, parse_tum, read_tum, write_tum};
 
 /// 3D rigid transform (rotation + translation), `p_parent = T · p_child`.
 pub type Pose3 = nalgebra::Isometry3<f64>;

@@ -26,7 +26,11 @@ pub fn normalize_angle(a: f64) -> f64 {
 impl Pose2 {
     /// A pose from its parts; the angle is normalized.
     pub fn new(x: f64, y: f64, theta: f64) -> Self {
-        Self { x, y, theta: normalize_angle(theta) }
+        Self {
+            x,
+            y,
+            theta: normalize_angle(theta),
+        }
     }
 
     /// `self ⊕ other`: `other` expressed in `self`'s frame, composed.
@@ -42,7 +46,11 @@ impl Pose2 {
     /// The inverse transform.
     pub fn inverse(&self) -> Pose2 {
         let (s, c) = self.theta.sin_cos();
-        Pose2::new(-c * self.x - s * self.y, s * self.x - c * self.y, -self.theta)
+        Pose2::new(
+            -c * self.x - s * self.y,
+            s * self.x - c * self.y,
+            -self.theta,
+        )
     }
 
     /// `self⁻¹ ⊕ other`: the motion from `self` to `other`, in `self`'s frame.

@@ -75,7 +75,8 @@ mod tests {
     use super::*;
 
     fn close(a: &Isometry3<f64>, b: &Isometry3<f64>) -> bool {
-        (a.translation.vector - b.translation.vector).norm() < 1e-9 && a.rotation.angle_to(&b.rotation) < 1e-9
+        (a.translation.vector - b.translation.vector).norm() < 1e-9
+            && a.rotation.angle_to(&b.rotation) < 1e-9
     }
 
     #[test]
@@ -107,6 +108,8 @@ mod tests {
     fn rpy_round_trip() {
         let p = pose_from_xyz_rpy([0.0; 3], [0.1, -0.96, 2.0]);
         let r = rpy_of(&p);
-        assert!((r[0] - 0.1).abs() < 1e-12 && (r[1] + 0.96).abs() < 1e-12 && (r[2] - 2.0).abs() < 1e-12);
+        assert!(
+            (r[0] - 0.1).abs() < 1e-12 && (r[1] + 0.96).abs() < 1e-12 && (r[2] - 2.0).abs() < 1e-12
+        );
     }
 }

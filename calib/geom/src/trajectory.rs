@@ -20,7 +20,11 @@ impl Trajectory {
     pub fn new(poses: Vec<StampedPose>) -> Result<Self, GeomError> {
         for (i, w) in poses.windows(2).enumerate() {
             if w[1].t <= w[0].t || w[1].t.is_nan() {
-                return Err(GeomError::Unordered { index: i + 1, prev: w[0].t, next: w[1].t });
+                return Err(GeomError::Unordered {
+                    index: i + 1,
+                    prev: w[0].t,
+                    next: w[1].t,
+                });
             }
         }
         Ok(Self { poses })
@@ -89,7 +93,16 @@ impl Trajectory {
 
     /// The same trajectory with every pose mapped by `f`.
     pub fn map(&self, f: impl Fn(&Pose3) -> Pose3) -> Trajectory {
-        Trajectory { poses: self.poses.iter().map(|p| StampedPose { t: p.t, pose: f(&p.pose) }).collect() }
+        Trajectory {
+            poses: self
+                .poses
+                .iter()
+                .map(|p| StampedPose {
+                    t: p.t,
+                    pose: f(&p.pose),
+                })
+                .collect(),
+        }
     }
 }
 
@@ -100,9 +113,18 @@ mod tests {
 
     fn traj() -> Trajectory {
         Trajectory::new(vec![
-            StampedPose { t: 0.0, pose: pose_from_xyz_rpy([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]) },
-            StampedPose { t: 1.0, pose: pose_from_xyz_rpy([1.0, 0.0, 0.0], [0.0, 0.0, 0.0]) },
-            StampedPose { t: 3.0, pose: pose_from_xyz_rpy([1.0, 2.0, 0.0], [0.0, 0.0, 1.0]) },
+            StampedPose {
+                t: 0.0,
+                pose: pose_from_xyz_rpy([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
+            },
+            StampedPose {
+                t: 1.0,
+                pose: pose_from_xyz_rpy([1.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
+            },
+            StampedPose {
+                t: 3.0,
+                pose: pose_from_xyz_rpy([1.0, 2.0, 0.0], [0.0, 0.0, 1.0]),
+            },
         ])
         .unwrap()
     }
@@ -121,7 +143,10 @@ mod tests {
     fn rejects_unordered_and_finds_nearest() {
         let mut p = traj().poses().to_vec();
         p.swap(0, 1);
-        assert!(matches!(Trajectory::new(p), Err(GeomError::Unordered { index: 1, .. })));
+        assert!(matches!(
+            Trajectory::new(p),
+            Err(GeomError::Unordered { index: 1, .. })
+        ));
         let t = traj();
         assert_eq!(t.nearest(0.9, 0.2), Some(1));
         assert_eq!(t.nearest(2.0, 0.5), None);

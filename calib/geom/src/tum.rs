@@ -12,14 +12,24 @@ pub fn parse_tum(text: &str, name: &str) -> Result<Trajectory, GeomError> {
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
-        let err = |reason: String| GeomError::TumParse { file: name.to_string(), line: i + 1, reason };
+        let err = |reason: String| GeomError::TumParse {
+            file: name.to_string(),
+            line: i + 1,
+            reason,
+        };
         let v: Vec<f64> = line
             .split(|c: char| c.is_whitespace() || c == ',')
             .filter(|s| !s.is_empty())
-            .map(|s| s.parse::<f64>().map_err(|e| err(format!("field {s:?}: {e}"))))
+            .map(|s| {
+                s.parse::<f64>()
+                    .map_err(|e| err(format!("field {s:?}: {e}")))
+            })
             .collect::<Result<_, _>>()?;
         if v.len() != 8 {
-            return Err(err(format!("expected 8 fields (t tx ty tz qx qy qz qw), found {}", v.len())));
+            return Err(err(format!(
+                "expected 8 fields (t tx ty tz qx qy qz qw), found {}",
+                v.len()
+            )));
         }
         if v.iter().any(|x| !x.is_finite()) {
             return Err(err("non-finite value".into()));
@@ -28,7 +38,10 @@ pub fn parse_tum(text: &str, name: &str) -> Result<Trajectory, GeomError> {
         if q.norm() < 1e-6 {
             return Err(err("zero quaternion".into()));
         }
-        let pose = Pose3::from_parts(Translation3::new(v[1], v[2], v[3]), UnitQuaternion::from_quaternion(q));
+        let pose = Pose3::from_parts(
+            Translation3::new(v[1], v[2], v[3]),
+            UnitQuaternion::from_quaternion(q),
+        );
         poses.push(StampedPose { t: v[0], pose });
     }
     Ok(Trajectory::from_unordered(poses))
@@ -36,7 +49,10 @@ pub fn parse_tum(text: &str, name: &str) -> Result<Trajectory, GeomError> {
 
 /// Reads a TUM trajectory file.
 pub fn read_tum(path: &Path) -> Result<Trajectory, GeomError> {
-    let text = std::fs::read_to_string(path).map_err(|source| GeomError::Io { path: path.into(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| GeomError::Io {
+        path: path.into(),
+        source,
+    })?;
     parse_tum(&text, &path.display().to_string())
 }
 
@@ -46,14 +62,20 @@ pub fn format_tum(traj: &Trajectory) -> String {
     for p in traj.poses() {
         let t = p.pose.translation.vector;
         let q = p.pose.rotation.quaternion();
-        s.push_str(&format!("{} {} {} {} {} {} {} {}\n", p.t, t.x, t.y, t.z, q.i, q.j, q.k, q.w));
+        s.push_str(&format!(
+            "{} {} {} {} {} {} {} {}\n",
+            p.t, t.x, t.y, t.z, q.i, q.j, q.k, q.w
+        ));
     }
     s
 }
 
 /// Writes a trajectory as a TUM file.
 pub fn write_tum(path: &Path, traj: &Trajectory) -> Result<(), GeomError> {
-    std::fs::write(path, format_tum(traj)).map_err(|source| GeomError::Io { path: path.into(), source })
+    std::fs::write(path, format_tum(traj)).map_err(|source| GeomError::Io {
+        path: path.into(),
+        source,
+    })
 }
 
 #[cfg(test)]
@@ -73,6 +95,9 @@ mod tests {
     #[test]
     fn errors_name_file_and_line() {
         let e = parse_tum("0 0 0 0 0 0 0 1\n1 2 3\n", "f.txt").unwrap_err();
-        assert_eq!(e.to_string(), "f.txt:2: expected 8 fields (t tx ty tz qx qy qz qw), found 3");
+        assert_eq!(
+            e.to_string(),
+            "f.txt:2: expected 8 fields (t tx ty tz qx qy qz qw), found 3"
+        );
     }
 }

@@ -35,22 +35,45 @@ pub struct BreezyOptions {
 
 impl Default for BreezyOptions {
     fn default() -> Self {
-        Self { wheel_radius_m: 0.077, half_axle_m: 0.165, ticks_per_turn: 2000.0, max_range_m: 5.6 }
+        Self {
+            wheel_radius_m: 0.077,
+            half_axle_m: 0.165,
+            ticks_per_turn: 2000.0,
+            max_range_m: 5.6,
+        }
     }
 }
 
 /// Imports a BreezySLAM log `src` to the tape `dst`.
-pub fn import(src: &Path, dst: &Path, options: &BreezyOptions) -> Result<ImportReport, ImportError> {
+pub fn import(
+    src: &Path,
+    dst: &Path,
+    options: &BreezyOptions,
+) -> Result<ImportReport, ImportError> {
     let text = read_text(src)?;
-    let device = DeviceInfo { name: "laser".into(), model: "Hokuyo URG-04LX".into(), serial: String::new() };
+    let device = DeviceInfo {
+        name: "laser".into(),
+        model: "Hokuyo URG-04LX".into(),
+        serial: String::new(),
+    };
     let mut sink = Sink::create(dst, "breezyslam", src, vec![device])?;
-    sink.report.warnings.push("the laser's mount on the robot is not documented: taken as base_link".into());
+    sink.report
+        .warnings
+        .push("the laser's mount on the robot is not documented: taken as base_link".into());
     let metres_per_tick = std::f64::consts::TAU * options.wheel_radius_m / options.ticks_per_turn;
     let mut pose = Pose2::default();
     let mut last: Option<(f64, i64, i64)> = None;
-    for (i, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+    for (i, line) in text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+    {
         let f: Vec<&str> = line.split_whitespace().collect();
-        let err = |reason: String| ImportError::Parse { path: src.into(), line: i + 1, reason };
+        let err = |reason: String| ImportError::Parse {
+            path: src.into(),
+            line: i + 1,
+            reason,
+        };
         let t = field::<f64>(&f, 0, "timestamp_us").map_err(err)? * 1e-6;
         let left: i64 = field(&f, 2, "left_ticks").map_err(err)?;
         let right: i64 = field(&f, 3, "right_ticks").map_err(err)?;
@@ -63,7 +86,13 @@ pub fn import(src: &Path, dst: &Path, options: &BreezyOptions) -> Result<ImportR
         }
         let (v, w) = match last {
             None => {
-                let tf = TFMessage { transforms: vec![TransformStamped::fixed(frame::BASE_LINK, frame::LASER, &Pose2::default().to_iso3())] };
+                let tf = TFMessage {
+                    transforms: vec![TransformStamped::fixed(
+                        frame::BASE_LINK,
+                        frame::LASER,
+                        &Pose2::default().to_iso3(),
+                    )],
+                };
                 sink.put(topics::TF_STATIC, t, &tf)?;
                 (0.0, 0.0)
             }
@@ -71,7 +100,11 @@ pub fn import(src: &Path, dst: &Path, options: &BreezyOptions) -> Result<ImportR
                 let dl = (left - l0) as f64 * metres_per_tick;
                 let dr = (right - r0) as f64 * metres_per_tick;
                 let (ds, dth) = ((dl + dr) / 2.0, (dr - dl) / (2.0 * options.half_axle_m));
-                pose = pose.compose(&Pose2::new(ds * (dth / 2.0).cos(), ds * (dth / 2.0).sin(), dth));
+                pose = pose.compose(&Pose2::new(
+                    ds * (dth / 2.0).cos(),
+                    ds * (dth / 2.0).sin(),
+                    dth,
+                ));
                 (ds / (t - t0), dth / (t - t0))
             }
         };
@@ -93,7 +126,10 @@ pub fn import(src: &Path, dst: &Path, options: &BreezyOptions) -> Result<ImportR
         sink.put(topics::SCAN, t, &scan)?;
     }
     if last.is_none() {
-        return Err(ImportError::Source { path: src.into(), reason: "no scan lines".into() });
+        return Err(ImportError::Source {
+            path: src.into(),
+            reason: "no scan lines".into(),
+        });
     }
     sink.finish()
 }

@@ -34,7 +34,11 @@ pub struct CarmenOptions {
 
 impl Default for CarmenOptions {
     fn default() -> Self {
-        Self { poses_are_reference: None, synth_rate_hz: 5.0, max_range: None }
+        Self {
+            poses_are_reference: None,
+            synth_rate_hz: 5.0,
+            max_range: None,
+        }
     }
 }
 
@@ -74,32 +78,60 @@ struct Log {
 }
 
 /// Imports the CARMEN log `src` to the tape `dst`.
-pub fn import(src: &Path, dst: &Path, options: &CarmenOptions) -> Result<ImportReport, ImportError> {
+pub fn import(
+    src: &Path,
+    dst: &Path,
+    options: &CarmenOptions,
+) -> Result<ImportReport, ImportError> {
     let log = parse(src)?;
     if log.lasers.is_empty() {
-        return Err(ImportError::Source { path: src.into(), reason: "no FLASER or ROBOTLASER1 lines".into() });
+        return Err(ImportError::Source {
+            path: src.into(),
+            reason: "no FLASER or ROBOTLASER1 lines".into(),
+        });
     }
     let mut sink = Sink::create(dst, "carmen", src, Vec::new())?;
     let (laser_t, odom_t, how) = choose_stamps(&log, options.synth_rate_hz);
     if let Some(w) = how {
         sink.report.warnings.push(w);
     }
-    let mount = log.lasers[0].mount.unwrap_or(Pose2::new(log.front_offset.unwrap_or(0.0), 0.0, 0.0));
-    let tf = TFMessage { transforms: vec![TransformStamped::fixed(frame::BASE_LINK, frame::LASER, &mount.to_iso3())] };
+    let mount =
+        log.lasers[0]
+            .mount
+            .unwrap_or(Pose2::new(log.front_offset.unwrap_or(0.0), 0.0, 0.0));
+    let tf = TFMessage {
+        transforms: vec![TransformStamped::fixed(
+            frame::BASE_LINK,
+            frame::LASER,
+            &mount.to_iso3(),
+        )],
+    };
     sink.put(topics::TF_STATIC, laser_t[0], &tf)?;
 
     let reference = options.poses_are_reference.unwrap_or(log.neff_lines > 0);
     let odom_from_lines = !reference && !log.odoms.is_empty();
     if reference {
-        sink.report.warnings.push("laser poses are corrected (NEFF lines or option): written as /ground_truth/base_pose".into());
+        sink.report.warnings.push(
+            "laser poses are corrected (NEFF lines or option): written as /ground_truth/base_pose"
+                .into(),
+        );
     }
     let max_range = options.max_range.or(log.front_max).unwrap_or(80.0);
     let mut odom_msgs: Vec<(f64, Odometry)> = if odom_from_lines {
-        log.odoms.iter().zip(&odom_t).map(|(o, &t)| (t, Odometry::planar(t, &o.pose, o.tv, o.rv))).collect()
+        log.odoms
+            .iter()
+            .zip(&odom_t)
+            .map(|(o, &t)| (t, Odometry::planar(t, &o.pose, o.tv, o.rv)))
+            .collect()
     } else {
         laser_odometry(&log.lasers, &laser_t)
     };
-    let mut scans = log.lasers.iter().zip(&laser_t).map(|(l, &t)| (t, l)).peekable();
+    let mut scans = log
+        .lasers
+        .iter()
+        .zip(&laser_t)
+        .map(|(l, &t)| (t, l))
+        .peekable();
     odom_msgs.reverse();
     // Interleave scans and odometry in time order.
     loop {
@@ -116,7 +148,11 @@ pub fn import(src: &Path, dst: &Path, options: &CarmenOptions) -> Result<ImportR
             sink.put(topics::SCAN, t, &scan_msg(l, t, max_range))?;
             if reference {
                 let base = l.laser_pose.compose(&mount.inverse());
-                sink.put(topics::GT_BASE_POSE, t, &PoseStamped::at(t, frame::MAP, &base.to_iso3()))?;
+                sink.put(
+                    topics::GT_BASE_POSE,
+                    t,
+                    &PoseStamped::at(t, frame::MAP, &base.to_iso3()),
+                )?;
             }
         } else {
             let (t, m) = odom_msgs.pop().expect("checked");
@@ -154,7 +190,10 @@ fn laser_odometry(lasers: &[Laser], stamps: &[f64]) -> Vec<(f64, Odometry)> {
                 }
                 _ => (0.0, 0.0),
             };
-            (stamps[i], Odometry::planar(stamps[i], &lasers[i].odom, v, w))
+            (
+                stamps[i],
+                Odometry::planar(stamps[i], &lasers[i].odom, v, w),
+            )
         })
         .collect()
 }
@@ -169,7 +208,8 @@ fn choose_stamps(log: &Log, synth_rate: f64) -> (Vec<f64>, Vec<f64>, Option<Stri
         let lt: Vec<f64> = log.lasers.iter().map(|l| l.stamps[k]).collect();
         let ot: Vec<f64> = log.odoms.iter().map(|o| o.stamps[k]).collect();
         if increasing(&lt) && (ot.is_empty() || ot.windows(2).all(|w| w[1] >= w[0])) {
-            let warning = (k == 1).then(|| "IPC timestamps do not increase: used the logger timestamps".to_string());
+            let warning = (k == 1)
+                .then(|| "IPC timestamps do not increase: used the logger timestamps".to_string());
             return (lt, ot, warning);
         }
     }
@@ -182,7 +222,10 @@ fn choose_stamps(log: &Log, synth_rate: f64) -> (Vec<f64>, Vec<f64>, Option<Stri
         .map(|o| {
             let after = log.lasers.partition_point(|l| l.line < o.line);
             let t1 = after as f64 * dt;
-            let before_line = after.checked_sub(1).map(|i| log.lasers[i].line).unwrap_or(0);
+            let before_line = after
+                .checked_sub(1)
+                .map(|i| log.lasers[i].line)
+                .unwrap_or(0);
             let next_line = log.lasers.get(after).map(|l| l.line).unwrap_or(o.line + 1);
             let frac = (o.line - before_line) as f64 / (next_line - before_line).max(1) as f64;
             t1 - dt + frac * dt
@@ -197,15 +240,23 @@ fn parse(src: &Path) -> Result<Log, ImportError> {
     let mut log = Log::default();
     for (i, line) in text.lines().enumerate() {
         let f: Vec<&str> = line.split_whitespace().collect();
-        let err = |reason: String| ImportError::Parse { path: PathBuf::from(src), line: i + 1, reason };
+        let err = |reason: String| ImportError::Parse {
+            path: PathBuf::from(src),
+            line: i + 1,
+            reason,
+        };
         match f.first().copied() {
             Some("FLASER") => log.lasers.push(flaser(&f, i + 1).map_err(err)?),
             Some("ROBOTLASER1") => log.lasers.push(robotlaser1(&f, i + 1).map_err(err)?),
             Some("ODOM") => log.odoms.push(odom(&f, i + 1).map_err(err)?),
             Some("NEFF") => log.neff_lines += 1,
             Some("PARAM") => match f.get(1).copied() {
-                Some("robot_frontlaser_offset") => log.front_offset = Some(field(&f, 2, "offset").map_err(err)?),
-                Some("robot_front_laser_max") => log.front_max = Some(field(&f, 2, "max range").map_err(err)?),
+                Some("robot_frontlaser_offset") => {
+                    log.front_offset = Some(field(&f, 2, "offset").map_err(err)?)
+                }
+                Some("robot_front_laser_max") => {
+                    log.front_max = Some(field(&f, 2, "max range").map_err(err)?)
+                }
                 _ => {}
             },
             _ => {}
@@ -215,16 +266,26 @@ fn parse(src: &Path) -> Result<Log, ImportError> {
 }
 
 fn pose_at(f: &[&str], i: usize, what: &str) -> Result<Pose2, String> {
-    Ok(Pose2::new(field(f, i, &format!("{what} x"))?, field(f, i + 1, &format!("{what} y"))?, field(f, i + 2, &format!("{what} theta"))?))
+    Ok(Pose2::new(
+        field(f, i, &format!("{what} x"))?,
+        field(f, i + 1, &format!("{what} y"))?,
+        field(f, i + 2, &format!("{what} theta"))?,
+    ))
 }
 
 fn ranges(f: &[&str], from: usize, n: usize) -> Result<Vec<f32>, String> {
-    (from..from + n).map(|i| field::<f32>(f, i, "range")).collect()
+    (from..from + n)
+        .map(|i| field::<f32>(f, i, "range"))
+        .collect()
 }
 
 fn flaser(f: &[&str], line: usize) -> Result<Laser, String> {
     let n: usize = field(f, 1, "num_readings")?;
-    let increment = if n % 2 == 1 { PI / (n.max(2) - 1) as f64 } else { PI / n.max(1) as f64 };
+    let increment = if n % 2 == 1 {
+        PI / (n.max(2) - 1) as f64
+    } else {
+        PI / n.max(1) as f64
+    };
     let p = 2 + n;
     Ok(Laser {
         line,
@@ -234,7 +295,10 @@ fn flaser(f: &[&str], line: usize) -> Result<Laser, String> {
         laser_pose: pose_at(f, p, "pose")?,
         odom: pose_at(f, p + 3, "odom")?,
         mount: None,
-        stamps: [field(f, p + 6, "ipc_timestamp")?, field(f, p + 8, "logger_timestamp")?],
+        stamps: [
+            field(f, p + 6, "ipc_timestamp")?,
+            field(f, p + 8, "logger_timestamp")?,
+        ],
     })
 }
 
@@ -254,7 +318,10 @@ fn robotlaser1(f: &[&str], line: usize) -> Result<Laser, String> {
         laser_pose,
         odom,
         mount: Some(odom.between(&laser_pose)),
-        stamps: [field(f, p + 11, "timestamp")?, field(f, p + 13, "logger_timestamp")?],
+        stamps: [
+            field(f, p + 11, "timestamp")?,
+            field(f, p + 13, "logger_timestamp")?,
+        ],
     })
 }
 
@@ -264,6 +331,9 @@ fn odom(f: &[&str], line: usize) -> Result<Odom, String> {
         pose: pose_at(f, 1, "odom")?,
         tv: field(f, 4, "tv")?,
         rv: field(f, 5, "rv")?,
-        stamps: [field(f, 7, "ipc_timestamp")?, field(f, 9, "logger_timestamp")?],
+        stamps: [
+            field(f, 7, "ipc_timestamp")?,
+            field(f, 9, "logger_timestamp")?,
+        ],
     })
 }

@@ -11,8 +11,8 @@ pub mod carmen;
 mod error;
 mod report;
 mod rgbd;
-mod sink;
 pub mod sevenscenes;
+mod sink;
 pub mod tum;
 
 pub use error::ImportError;

@@ -4,7 +4,9 @@
 use crate::sink::Sink;
 use crate::ImportError;
 use calib_geom::Pose3;
-use calib_tape::msg::{CameraInfo, CompressedImage, Header, Image, PoseStamped, TFMessage, TransformStamped};
+use calib_tape::msg::{
+    CameraInfo, CompressedImage, Header, Image, PoseStamped, TFMessage, TransformStamped,
+};
 use calib_tape::topics::{self, frame};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
@@ -41,7 +43,12 @@ pub(crate) struct RgbdSink {
 
 impl RgbdSink {
     /// Starts the camera's streams: the static transforms of its frames.
-    pub fn new(mut sink: Sink, cam: &str, intrinsics: Intrinsics, t0: f64) -> Result<Self, ImportError> {
+    pub fn new(
+        mut sink: Sink,
+        cam: &str,
+        intrinsics: Intrinsics,
+        t0: f64,
+    ) -> Result<Self, ImportError> {
         let link = frame::camera_link(cam);
         let tf = TFMessage {
             transforms: vec![
@@ -51,43 +58,90 @@ impl RgbdSink {
             ],
         };
         sink.put(topics::TF_STATIC, t0, &tf)?;
-        Ok(Self { sink, cam: cam.into(), intrinsics, size: None })
+        Ok(Self {
+            sink,
+            cam: cam.into(),
+            intrinsics,
+            size: None,
+        })
     }
 
     /// Writes a color frame from an image file: JPEG as is, PNG decoded to `rgb8`. The first
     /// frame fixes the image size; the color CameraInfo follows each frame.
     pub fn color(&mut self, t: f64, path: &Path) -> Result<(), ImportError> {
-        let bytes = std::fs::read(path).map_err(|source| ImportError::Io { path: path.into(), source })?;
-        let bad = |reason: String| ImportError::Image { path: path.into(), reason };
+        let bytes = std::fs::read(path).map_err(|source| ImportError::Io {
+            path: path.into(),
+            source,
+        })?;
+        let bad = |reason: String| ImportError::Image {
+            path: path.into(),
+            reason,
+        };
         let header = Header::new(t, &frame::color_optical(&self.cam));
         let (w, h) = if bytes.starts_with(&[0xff, 0xd8]) {
-            let dims = image::ImageReader::with_format(std::io::Cursor::new(&bytes), image::ImageFormat::Jpeg)
-                .into_dimensions()
-                .map_err(|e| bad(e.to_string()))?;
-            let msg = CompressedImage { header, format: "jpeg".into(), data: bytes };
-            self.sink.put(&topics::color_compressed(&self.cam), t, &msg)?;
+            let dims = image::ImageReader::with_format(
+                std::io::Cursor::new(&bytes),
+                image::ImageFormat::Jpeg,
+            )
+            .into_dimensions()
+            .map_err(|e| bad(e.to_string()))?;
+            let msg = CompressedImage {
+                header,
+                format: "jpeg".into(),
+                data: bytes,
+            };
+            self.sink
+                .put(&topics::color_compressed(&self.cam), t, &msg)?;
             dims
         } else {
-            let img = image::load_from_memory(&bytes).map_err(|e| bad(e.to_string()))?.to_rgb8();
+            let img = image::load_from_memory(&bytes)
+                .map_err(|e| bad(e.to_string()))?
+                .to_rgb8();
             let (w, h) = img.dimensions();
-            let msg = Image { header, height: h, width: w, encoding: "rgb8".into(), is_bigendian: 0, step: w * 3, data: img.into_raw() };
+            let msg = Image {
+                header,
+                height: h,
+                width: w,
+                encoding: "rgb8".into(),
+                is_bigendian: 0,
+                step: w * 3,
+                data: img.into_raw(),
+            };
             self.sink.put(&topics::color_image(&self.cam), t, &msg)?;
             (w, h)
         };
         self.check_size(path, w, h)?;
         let i = self.intrinsics;
-        let info = CameraInfo::pinhole(t, &frame::color_optical(&self.cam), w, h, i.fx, i.fy, i.cx, i.cy, &[]);
+        let info = CameraInfo::pinhole(
+            t,
+            &frame::color_optical(&self.cam),
+            w,
+            h,
+            i.fx,
+            i.fy,
+            i.cx,
+            i.cy,
+            &[],
+        );
         self.sink.put(&topics::color_info(&self.cam), t, &info)
     }
 
     /// Writes a depth frame from a 16-bit PNG holding `per_metre` units a metre (values of 0 and
     /// 65535 are invalid), as `16UC1` millimetres on the registered-depth topic.
     pub fn depth(&mut self, t: f64, path: &Path, per_metre: f64) -> Result<(), ImportError> {
-        let bad = |reason: String| ImportError::Image { path: path.into(), reason };
+        let bad = |reason: String| ImportError::Image {
+            path: path.into(),
+            reason,
+        };
         let img = image::open(path).map_err(|e| bad(e.to_string()))?;
         let img = match img {
             image::DynamicImage::ImageLuma16(g) => g,
-            other => return Err(bad(format!("depth must be 16-bit grayscale, found {:?}", other.color()))),
+            other => {
+                return Err(bad(format!(
+                    "depth must be 16-bit grayscale, found {:?}",
+                    other.color()
+                )))
+            }
         };
         let (w, h) = img.dimensions();
         self.check_size(path, w, h)?;
@@ -95,24 +149,45 @@ impl RgbdSink {
         let data: Vec<u8> = img
             .as_raw()
             .iter()
-            .map(|&v| if v == 0 || v == u16::MAX { 0 } else { (v as f64 * scale).round().min(65534.0) as u16 })
+            .map(|&v| {
+                if v == 0 || v == u16::MAX {
+                    0
+                } else {
+                    (v as f64 * scale).round().min(65534.0) as u16
+                }
+            })
             .flat_map(u16::to_le_bytes)
             .collect();
         let header = Header::new(t, &frame::color_optical(&self.cam));
-        let msg = Image { header, height: h, width: w, encoding: "16UC1".into(), is_bigendian: 0, step: w * 2, data };
+        let msg = Image {
+            header,
+            height: h,
+            width: w,
+            encoding: "16UC1".into(),
+            is_bigendian: 0,
+            step: w * 2,
+            data,
+        };
         self.sink.put(&topics::depth_registered(&self.cam), t, &msg)
     }
 
     /// Writes a reference pose of the color optical frame.
     pub fn reference(&mut self, t: f64, pose: &Pose3) -> Result<(), ImportError> {
-        self.sink.put(&topics::gt_camera_pose(&self.cam), t, &PoseStamped::at(t, frame::MAP, pose))
+        self.sink.put(
+            &topics::gt_camera_pose(&self.cam),
+            t,
+            &PoseStamped::at(t, frame::MAP, pose),
+        )
     }
 
     fn check_size(&mut self, path: &Path, w: u32, h: u32) -> Result<(), ImportError> {
         match self.size {
             None => self.size = Some((w, h)),
             Some(s) if s != (w, h) => {
-                return Err(ImportError::Image { path: path.into(), reason: format!("{w}×{h}, but the sequence is {}×{}", s.0, s.1) })
+                return Err(ImportError::Image {
+                    path: path.into(),
+                    reason: format!("{w}×{h}, but the sequence is {}×{}", s.0, s.1),
+                })
             }
             _ => {}
         }

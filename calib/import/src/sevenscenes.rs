@@ -11,16 +11,27 @@ use nalgebra::{Matrix3, Matrix4, Rotation3, Translation3, UnitQuaternion};
 use std::path::{Path, PathBuf};
 
 fn numbers(path: &Path, count: usize) -> Result<Vec<f64>, ImportError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ImportError::Io { path: path.into(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| ImportError::Io {
+        path: path.into(),
+        source,
+    })?;
     let v: Vec<f64> = text
         .split_whitespace()
         .enumerate()
         .map(|(i, s)| {
-            s.parse().map_err(|_| ImportError::Parse { path: path.into(), line: 0, reason: format!("value {i} = {s:?} is not a number") })
+            s.parse().map_err(|_| ImportError::Parse {
+                path: path.into(),
+                line: 0,
+                reason: format!("value {i} = {s:?} is not a number"),
+            })
         })
         .collect::<Result<_, _>>()?;
     if v.len() != count {
-        return Err(ImportError::Parse { path: path.into(), line: 0, reason: format!("expected {count} numbers, found {}", v.len()) });
+        return Err(ImportError::Parse {
+            path: path.into(),
+            line: 0,
+            reason: format!("expected {count} numbers, found {}", v.len()),
+        });
     }
     Ok(v)
 }
@@ -30,23 +41,37 @@ pub fn read_pose(path: &Path) -> Result<Pose3, ImportError> {
     let m = Matrix4::from_row_slice(&numbers(path, 16)?);
     let r: Matrix3<f64> = m.fixed_view::<3, 3>(0, 0).into();
     let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix(&r));
-    Ok(Pose3::from_parts(Translation3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]), rot))
+    Ok(Pose3::from_parts(
+        Translation3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]),
+        rot,
+    ))
 }
 
 /// Reads `camera-intrinsics.txt` (a 3×3 camera matrix).
 pub fn read_intrinsics(path: &Path) -> Result<Intrinsics, ImportError> {
     let k = numbers(path, 9)?;
-    Ok(Intrinsics { fx: k[0], fy: k[4], cx: k[2], cy: k[5] })
+    Ok(Intrinsics {
+        fx: k[0],
+        fy: k[4],
+        cx: k[2],
+        cy: k[5],
+    })
 }
 
 /// The frame indices present in a 7-Scenes folder, sorted.
 fn frame_indices(dir: &Path) -> Result<Vec<u32>, ImportError> {
-    let rd = std::fs::read_dir(dir).map_err(|source| ImportError::Io { path: dir.into(), source })?;
+    let rd = std::fs::read_dir(dir).map_err(|source| ImportError::Io {
+        path: dir.into(),
+        source,
+    })?;
     let mut idx: Vec<u32> = rd
         .filter_map(|e| e.ok())
         .filter_map(|e| {
             let name = e.file_name().into_string().ok()?;
-            name.strip_prefix("frame-")?.strip_suffix(".depth.png")?.parse().ok()
+            name.strip_prefix("frame-")?
+                .strip_suffix(".depth.png")?
+                .parse()
+                .ok()
         })
         .collect();
     idx.sort_unstable();
@@ -54,20 +79,44 @@ fn frame_indices(dir: &Path) -> Result<Vec<u32>, ImportError> {
 }
 
 /// Imports the 7-Scenes folder `src` as camera `cam` at `rate_hz` to the tape `dst`.
-pub fn import(src: &Path, dst: &Path, cam: &str, rate_hz: f64) -> Result<ImportReport, ImportError> {
+pub fn import(
+    src: &Path,
+    dst: &Path,
+    cam: &str,
+    rate_hz: f64,
+) -> Result<ImportReport, ImportError> {
     let intrinsics = read_intrinsics(&src.join("camera-intrinsics.txt"))?;
     let frames = frame_indices(src)?;
     if frames.is_empty() {
-        return Err(ImportError::Source { path: src.into(), reason: "no frame-NNNNNN.depth.png files".into() });
+        return Err(ImportError::Source {
+            path: src.into(),
+            reason: "no frame-NNNNNN.depth.png files".into(),
+        });
     }
-    let device = DeviceInfo { name: cam.into(), model: "Kinect v1 (7-Scenes)".into(), serial: String::new() };
-    let mut out = RgbdSink::new(Sink::create(dst, "7scenes", src, vec![device])?, cam, intrinsics, 0.0)?;
-    out.sink.report.warnings.push(format!("7-Scenes has no timestamps: frame i stamped i / {rate_hz} Hz"));
+    let device = DeviceInfo {
+        name: cam.into(),
+        model: "Kinect v1 (7-Scenes)".into(),
+        serial: String::new(),
+    };
+    let mut out = RgbdSink::new(
+        Sink::create(dst, "7scenes", src, vec![device])?,
+        cam,
+        intrinsics,
+        0.0,
+    )?;
+    out.sink.report.warnings.push(format!(
+        "7-Scenes has no timestamps: frame i stamped i / {rate_hz} Hz"
+    ));
     for i in frames {
         let t = i as f64 / rate_hz;
         let base = |ext: &str| -> PathBuf { src.join(format!("frame-{i:06}.{ext}")) };
-        let color = [base("color.jpg"), base("color.png")].into_iter().find(|p| p.exists());
-        let color = color.ok_or_else(|| ImportError::Source { path: base("color.jpg"), reason: "color image missing".into() })?;
+        let color = [base("color.jpg"), base("color.png")]
+            .into_iter()
+            .find(|p| p.exists());
+        let color = color.ok_or_else(|| ImportError::Source {
+            path: base("color.jpg"),
+            reason: "color image missing".into(),
+        })?;
         out.color(t, &color)?;
         out.depth(t, &base("depth.png"), 1000.0)?;
         let pose = base("pose.txt");

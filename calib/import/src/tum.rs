@@ -20,36 +20,74 @@ pub fn preset(name: &str) -> Option<Intrinsics> {
 
 fn list(dir: &Path, name: &str) -> Result<Vec<(f64, PathBuf)>, ImportError> {
     let path = dir.join(name);
-    let text = std::fs::read_to_string(&path).map_err(|source| ImportError::Io { path: path.clone(), source })?;
+    let text = std::fs::read_to_string(&path).map_err(|source| ImportError::Io {
+        path: path.clone(),
+        source,
+    })?;
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
-        let err = |reason: String| ImportError::Parse { path: path.clone(), line: i + 1, reason };
+        let err = |reason: String| ImportError::Parse {
+            path: path.clone(),
+            line: i + 1,
+            reason,
+        };
         let mut f = line.split_whitespace();
-        let t: f64 = f.next().and_then(|s| s.parse().ok()).ok_or_else(|| err("field 0 (timestamp) is not a number".into()))?;
-        let file = f.next().ok_or_else(|| err("field 1 (file name) is missing".into()))?;
+        let t: f64 = f
+            .next()
+            .and_then(|s| s.parse().ok())
+            .ok_or_else(|| err("field 0 (timestamp) is not a number".into()))?;
+        let file = f
+            .next()
+            .ok_or_else(|| err("field 1 (file name) is missing".into()))?;
         out.push((t, dir.join(file)));
     }
     Ok(out)
 }
 
 /// Imports the TUM RGB-D folder `src` as camera `cam` to the tape `dst`.
-pub fn import(src: &Path, dst: &Path, cam: &str, intrinsics: Intrinsics) -> Result<ImportReport, ImportError> {
+pub fn import(
+    src: &Path,
+    dst: &Path,
+    cam: &str,
+    intrinsics: Intrinsics,
+) -> Result<ImportReport, ImportError> {
     let colors = list(src, "rgb.txt")?;
     let depths = list(src, "depth.txt")?;
     let truth = match src.join("groundtruth.txt") {
-        p if p.exists() => Some(calib_geom::read_tum(&p).map_err(|e| ImportError::Source { path: p, reason: e.to_string() })?),
+        p if p.exists() => Some(calib_geom::read_tum(&p).map_err(|e| ImportError::Source {
+            path: p,
+            reason: e.to_string(),
+        })?),
         _ => None,
     };
-    let t0 = colors.first().ok_or_else(|| ImportError::Source { path: src.into(), reason: "rgb.txt lists no frames".into() })?.0;
-    let device = DeviceInfo { name: cam.into(), model: "Kinect (TUM RGB-D)".into(), serial: String::new() };
-    let mut out = RgbdSink::new(Sink::create(dst, "tum", src, vec![device])?, cam, intrinsics, t0)?;
+    let t0 = colors
+        .first()
+        .ok_or_else(|| ImportError::Source {
+            path: src.into(),
+            reason: "rgb.txt lists no frames".into(),
+        })?
+        .0;
+    let device = DeviceInfo {
+        name: cam.into(),
+        model: "Kinect (TUM RGB-D)".into(),
+        serial: String::new(),
+    };
+    let mut out = RgbdSink::new(
+        Sink::create(dst, "tum", src, vec![device])?,
+        cam,
+        intrinsics,
+        t0,
+    )?;
     // Write in time order across both streams.
-    let mut frames: Vec<(f64, bool, &PathBuf)> =
-        colors.iter().map(|(t, p)| (*t, true, p)).chain(depths.iter().map(|(t, p)| (*t, false, p))).collect();
+    let mut frames: Vec<(f64, bool, &PathBuf)> = colors
+        .iter()
+        .map(|(t, p)| (*t, true, p))
+        .chain(depths.iter().map(|(t, p)| (*t, false, p)))
+        .collect();
     frames.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut gt = truth.iter().flat_map(|t| t.poses()).peekable();
     for (t, is_color, path) in frames {

@@ -31,7 +31,11 @@ fn depth(w: u32, h: u32, k: u32) -> Vec<u8> {
             seed ^= seed << 5;
             let (x, y) = (i % w, i / w);
             let base = 1500 + (y * 3000 / h) + (x * 400 / w);
-            if seed % 50 == 0 { 0u16 } else { (base + seed % 8) as u16 }
+            if seed.is_multiple_of(50) {
+                0u16
+            } else {
+                (base + seed % 8) as u16
+            }
         })
         .flat_map(u16::to_le_bytes)
         .collect()
@@ -42,7 +46,11 @@ fn color(w: u32, h: u32, k: u32) -> Vec<u8> {
     (0..w * h)
         .flat_map(|i| {
             let (x, y) = (i % w + k, i / w);
-            [((x * 7) ^ (y * 3)) as u8, ((x + y) / 3) as u8, ((x * y) >> 6) as u8]
+            [
+                ((x * 7) ^ (y * 3)) as u8,
+                ((x + y) / 3) as u8,
+                ((x * y) >> 6) as u8,
+            ]
         })
         .collect()
 }
@@ -50,12 +58,19 @@ fn color(w: u32, h: u32, k: u32) -> Vec<u8> {
 /// Real Kinect frames when the shared 7-Scenes sequence is there (depth in mm, color), else the
 /// synthetic ones above; says which.
 fn frames_of(k: u32) -> (Vec<u8>, Vec<u8>) {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/rgbd/7scenes-redkitchen");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data/rgbd/7scenes-redkitchen");
     let d = image::open(dir.join(format!("frame-{:06}.depth.png", k * 30)));
     let c = image::open(dir.join(format!("frame-{:06}.color.jpg", k * 30)));
     match (d, c) {
         (Ok(d), Ok(c)) => {
-            let d: Vec<u8> = d.to_luma16().into_raw().into_iter().map(|v| if v == u16::MAX { 0 } else { v }).flat_map(u16::to_le_bytes).collect();
+            let d: Vec<u8> = d
+                .to_luma16()
+                .into_raw()
+                .into_iter()
+                .map(|v| if v == u16::MAX { 0 } else { v })
+                .flat_map(u16::to_le_bytes)
+                .collect();
             (d, c.to_rgb8().into_raw())
         }
         _ => {
@@ -69,20 +84,32 @@ fn frames_of(k: u32) -> (Vec<u8>, Vec<u8>) {
 
 /// The 512×424 top-left crop of a 640×480 depth image.
 fn crop_kinect(d: &[u8]) -> Vec<u8> {
-    (0..424).flat_map(|y| d[y * 1280..y * 1280 + 1024].to_vec()).collect()
+    (0..424)
+        .flat_map(|y| d[y * 1280..y * 1280 + 1024].to_vec())
+        .collect()
 }
 
 fn jpeg_1080p(rgb640: &[u8]) -> Vec<u8> {
     let small = image::RgbImage::from_raw(640, 480, rgb640.to_vec()).expect("size");
     let img = image::imageops::resize(&small, 1920, 1080, image::imageops::FilterType::Triangle);
     let mut out = Vec::new();
-    image::codecs::jpeg::JpegEncoder::new_with_quality(&mut out, 90).encode_image(&img).expect("jpeg");
+    image::codecs::jpeg::JpegEncoder::new_with_quality(&mut out, 90)
+        .encode_image(&img)
+        .expect("jpeg");
     out
 }
 
 fn image(t: f64, frame: &str, w: u32, h: u32, enc: &str, data: Vec<u8>) -> Image {
     let bpp = data.len() as u32 / (w * h);
-    Image { header: Header::new(t, frame), height: h, width: w, encoding: enc.into(), is_bigendian: 0, step: w * bpp, data }
+    Image {
+        header: Header::new(t, frame),
+        height: h,
+        width: w,
+        encoding: enc.into(),
+        is_bigendian: 0,
+        step: w * bpp,
+        data,
+    }
 }
 
 fn run(seconds: u32, compression: Compression) {
@@ -104,7 +131,14 @@ fn run(seconds: u32, compression: Compression) {
     };
     let (mut bytes, mut msgs) = (0usize, 0usize);
     let (cpu0, wall0) = (cpu_seconds(), Instant::now());
-    let mut w = TapeWriter::create(&path, TapeOptions { compression, ..TapeOptions::default() }).expect("create");
+    let mut w = TapeWriter::create(
+        &path,
+        TapeOptions {
+            compression,
+            ..TapeOptions::default()
+        },
+    )
+    .expect("create");
     for tick in 0..seconds * 600 {
         // 600 ticks a second: 100 Hz = every 6th, 40 Hz = every 15th, 30 Hz = every 20th.
         let t = tick as f64 / 600.0;
@@ -116,20 +150,69 @@ fn run(seconds: u32, compression: Compression) {
             msgs += 1;
         };
         if tick % 6 == 0 {
-            put(topics::ODOM, 700, w.write(topics::ODOM, ns, &Odometry::planar(t, &Pose2::new(t, 0.0, 0.1), 0.2, 0.0)));
+            put(
+                topics::ODOM,
+                700,
+                w.write(
+                    topics::ODOM,
+                    ns,
+                    &Odometry::planar(t, &Pose2::new(t, 0.0, 0.1), 0.2, 0.0),
+                ),
+            );
         }
         if tick % 15 == 0 {
             put(topics::SCAN, 4400, w.write(topics::SCAN, ns, &scan(t)));
         }
         if tick % 20 == 0 {
-            let m = image(t, "xtion_depth_optical_frame", 640, 480, "16UC1", xd[k].clone());
-            put("xtion depth", m.data.len(), w.write(&topics::depth_image("xtion"), ns, &m));
-            let m = image(t, "xtion_color_optical_frame", 640, 480, "rgb8", xc[k].clone());
-            put("xtion color", m.data.len(), w.write(&topics::color_image("xtion"), ns, &m));
-            let m = image(t, "kinect2_depth_optical_frame", 512, 424, "16UC1", kd[k].clone());
-            put("kinect2 depth", m.data.len(), w.write(&topics::depth_image("kinect2"), ns, &m));
-            let m = CompressedImage { header: Header::new(t, "kinect2_color_optical_frame"), format: "jpeg".into(), data: jpeg.clone() };
-            put("kinect2 color", m.data.len(), w.write(&topics::color_compressed("kinect2"), ns, &m));
+            let m = image(
+                t,
+                "xtion_depth_optical_frame",
+                640,
+                480,
+                "16UC1",
+                xd[k].clone(),
+            );
+            put(
+                "xtion depth",
+                m.data.len(),
+                w.write(&topics::depth_image("xtion"), ns, &m),
+            );
+            let m = image(
+                t,
+                "xtion_color_optical_frame",
+                640,
+                480,
+                "rgb8",
+                xc[k].clone(),
+            );
+            put(
+                "xtion color",
+                m.data.len(),
+                w.write(&topics::color_image("xtion"), ns, &m),
+            );
+            let m = image(
+                t,
+                "kinect2_depth_optical_frame",
+                512,
+                424,
+                "16UC1",
+                kd[k].clone(),
+            );
+            put(
+                "kinect2 depth",
+                m.data.len(),
+                w.write(&topics::depth_image("kinect2"), ns, &m),
+            );
+            let m = CompressedImage {
+                header: Header::new(t, "kinect2_color_optical_frame"),
+                format: "jpeg".into(),
+                data: jpeg.clone(),
+            };
+            put(
+                "kinect2 color",
+                m.data.len(),
+                w.write(&topics::color_compressed("kinect2"), ns, &m),
+            );
         }
     }
     w.finish().expect("finish");
@@ -149,7 +232,10 @@ fn run(seconds: u32, compression: Compression) {
 }
 
 fn main() {
-    let seconds = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(20);
+    let seconds = std::env::args()
+        .skip(1)
+        .find_map(|a| a.parse().ok())
+        .unwrap_or(20);
     for c in [Compression::Lz4, Compression::Zstd, Compression::None] {
         run(seconds, c);
     }

@@ -17,13 +17,18 @@ pub fn encode<M: RosMessage>(msg: &M) -> Result<Vec<u8>, String> {
 
 /// Deserializes CDR bytes (with their encapsulation header) to a message.
 pub fn decode<M: RosMessage>(bytes: &[u8]) -> Result<M, String> {
-    let (head, body) = bytes
-        .split_at_checked(4)
-        .ok_or_else(|| format!("{} bytes, shorter than the CDR encapsulation header", bytes.len()))?;
+    let (head, body) = bytes.split_at_checked(4).ok_or_else(|| {
+        format!(
+            "{} bytes, shorter than the CDR encapsulation header",
+            bytes.len()
+        )
+    })?;
     let r = match [head[0], head[1]] {
         [0x00, 0x01] => cdr_encoding::from_bytes::<M, LittleEndian>(body),
         [0x00, 0x00] => cdr_encoding::from_bytes::<M, BigEndian>(body),
-        _ => return Err(format!("unsupported CDR encapsulation {head:02x?} (expected {CDR_LE:02x?} or {CDR_BE:02x?})")),
+        _ => return Err(format!(
+            "unsupported CDR encapsulation {head:02x?} (expected {CDR_LE:02x?} or {CDR_BE:02x?})"
+        )),
     };
     r.map(|(m, _)| m).map_err(|e| e.to_string())
 }

@@ -32,7 +32,9 @@ pub enum TapeError {
         reason: String,
     },
     /// A message's bytes could not be decoded as its type.
-    #[error("{path}: message on {topic} at log time {log_time} ns is not a valid {type_name}: {reason}")]
+    #[error(
+        "{path}: message on {topic} at log time {log_time} ns is not a valid {type_name}: {reason}"
+    )]
     Decode {
         /// The file.
         path: PathBuf,

@@ -37,8 +37,14 @@ impl TapeInfo {
     pub fn to_metadata(&self) -> BTreeMap<String, String> {
         BTreeMap::from([
             ("robot".to_string(), self.robot.clone()),
-            ("devices".to_string(), serde_json::to_string(&self.devices).expect("devices serialize")),
-            ("software_version".to_string(), self.software_version.clone()),
+            (
+                "devices".to_string(),
+                serde_json::to_string(&self.devices).expect("devices serialize"),
+            ),
+            (
+                "software_version".to_string(),
+                self.software_version.clone(),
+            ),
             ("config".to_string(), self.config_toml.clone()),
         ])
     }
@@ -50,7 +56,12 @@ impl TapeInfo {
             Some(s) => serde_json::from_str(s).map_err(|e| format!("devices: {e}"))?,
             None => Vec::new(),
         };
-        Ok(Self { robot: get("robot"), devices, software_version: get("software_version"), config_toml: get("config") })
+        Ok(Self {
+            robot: get("robot"),
+            devices,
+            software_version: get("software_version"),
+            config_toml: get("config"),
+        })
     }
 }
 

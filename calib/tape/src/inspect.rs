@@ -90,8 +90,15 @@ impl crate::RosMessage for Headed {
 }
 
 fn has_header(schema: &str) -> bool {
-    let first = schema.lines().map(str::trim).find(|l| !l.is_empty() && !l.starts_with('#'));
-    first.is_some_and(|l| l.split_whitespace().next().is_some_and(|t| t == "std_msgs/Header" || t == "Header"))
+    let first = schema
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty() && !l.starts_with('#'));
+    first.is_some_and(|l| {
+        l.split_whitespace()
+            .next()
+            .is_some_and(|t| t == "std_msgs/Header" || t == "Header")
+    })
 }
 
 #[derive(Default)]
@@ -111,7 +118,10 @@ pub fn inspect(tape: &Tape) -> Result<TapeReport, TapeError> {
         let a = acc.entry(m.topic.clone()).or_default();
         let schema = schemas.get(&m.topic).map(String::as_str).unwrap_or("");
         let header = if m.type_name.ends_with("TFMessage") {
-            crate::decode::<TFMessage>(&m.data).ok().and_then(|t| t.transforms.into_iter().next()).map(|t| t.header)
+            crate::decode::<TFMessage>(&m.data)
+                .ok()
+                .and_then(|t| t.transforms.into_iter().next())
+                .map(|t| t.header)
         } else if has_header(schema) {
             crate::decode::<Headed>(&m.data).ok().map(|h| h.header)
         } else {
@@ -127,7 +137,12 @@ pub fn inspect(tape: &Tape) -> Result<TapeReport, TapeError> {
         }
         if m.type_name.ends_with("DriveEvent") {
             let e: DriveEvent = m.decode()?;
-            events.push(EventReport { t: e.header.stamp.to_secs_f64(), kind: e.kind_name().into(), name: e.name, xy: [e.x, e.y] });
+            events.push(EventReport {
+                t: e.header.stamp.to_secs_f64(),
+                kind: e.kind_name().into(),
+                name: e.name,
+                xy: [e.x, e.y],
+            });
         }
     }
     let topics = tape
@@ -142,8 +157,12 @@ pub fn inspect(tape: &Tape) -> Result<TapeReport, TapeError> {
     Ok(TapeReport {
         profile: tape.profile().into(),
         indexed: tape.indexed(),
-        truncated: tape.truncated().map(|(o, why)| format!("at byte {o}: {why}")),
-        info: tape.metadata(TAPE_METADATA).and_then(|m| TapeInfo::from_metadata(m).ok()),
+        truncated: tape
+            .truncated()
+            .map(|(o, why)| format!("at byte {o}: {why}")),
+        info: tape
+            .metadata(TAPE_METADATA)
+            .and_then(|m| TapeInfo::from_metadata(m).ok()),
         metadata,
         topics,
         events,
@@ -155,17 +174,34 @@ fn topic_report(topic: String, type_name: String, a: Acc) -> TopicReport {
     // Rates and gaps from the sorted stamps: several publishers may interleave on one topic.
     let mut s = a.stamps;
     s.sort_by(f64::total_cmp);
-    let diffs: Vec<f64> = s.windows(2).map(|w| w[1] - w[0]).filter(|d| *d > 0.0).collect();
+    let diffs: Vec<f64> = s
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 0.0)
+        .collect();
     let mut sorted = diffs.clone();
     sorted.sort_by(f64::total_cmp);
     let period = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
     let gaps: Vec<Gap> = if period > 0.0 {
-        s.windows(2).filter(|w| w[1] - w[0] > 2.0 * period).map(|w| Gap { after_s: w[0], length_s: w[1] - w[0] }).collect()
+        s.windows(2)
+            .filter(|w| w[1] - w[0] > 2.0 * period)
+            .map(|w| Gap {
+                after_s: w[0],
+                length_s: w[1] - w[0],
+            })
+            .collect()
     } else {
         Vec::new()
     };
-    let (first, last) = (s.first().copied().unwrap_or(0.0), s.last().copied().unwrap_or(0.0));
-    let rate = if s.len() > 1 && last > first { (s.len() - 1) as f64 / (last - first) } else { 0.0 };
+    let (first, last) = (
+        s.first().copied().unwrap_or(0.0),
+        s.last().copied().unwrap_or(0.0),
+    );
+    let rate = if s.len() > 1 && last > first {
+        (s.len() - 1) as f64 / (last - first)
+    } else {
+        0.0
+    };
     TopicReport {
         topic,
         type_name,

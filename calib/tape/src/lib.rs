@@ -13,9 +13,9 @@ pub mod inspect;
 pub mod msg;
 mod qos;
 mod reader;
-pub mod trajectory;
 mod recover;
 pub mod topics;
+pub mod trajectory;
 mod writer;
 
 pub use error::TapeError;

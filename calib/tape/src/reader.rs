@@ -98,7 +98,10 @@ pub struct Tape {
 impl Tape {
     /// Opens a tape file (memory-mapped).
     pub fn open(path: &Path) -> Result<Tape, TapeError> {
-        let io = |source| TapeError::Io { path: path.into(), source };
+        let io = |source| TapeError::Io {
+            path: path.into(),
+            source,
+        };
         let file = std::fs::File::open(path).map_err(io)?;
         // SAFETY: the map is read-only; a tape being appended to only grows past what was mapped.
         let map = unsafe { memmap2::Mmap::map(&file) }.map_err(io)?;
@@ -119,23 +122,44 @@ impl Tape {
         };
         if !bytes.starts_with(mcap::MAGIC) {
             let head: Vec<u8> = bytes.iter().take(8).copied().collect();
-            return Err(corrupt(0, "magic", format!("not an MCAP file (starts with {head:02x?})")));
+            return Err(corrupt(
+                0,
+                "magic",
+                format!("not an MCAP file (starts with {head:02x?})"),
+            ));
         }
         let profile = match read_profile(&bytes) {
             Ok(p) => p,
             Err(Cut(reason)) => return Ok(Self::empty(path, bytes, reason)),
             Err(Bad(reason)) => return Err(corrupt(8, "header", reason)),
         };
-        let summary = Summary::read(&bytes).ok().flatten().filter(|s| !s.chunk_indexes.is_empty());
+        let summary = Summary::read(&bytes)
+            .ok()
+            .flatten()
+            .filter(|s| !s.chunk_indexes.is_empty());
         let tape = match summary {
             Some(summary) => {
-                let counts = summary.stats.as_ref().map(|s| s.channel_message_counts.clone()).unwrap_or_default();
+                let counts = summary
+                    .stats
+                    .as_ref()
+                    .map(|s| s.channel_message_counts.clone())
+                    .unwrap_or_default();
                 let mut metadata = Vec::new();
                 for idx in &summary.metadata_indexes {
-                    let m = mcap::read::metadata(&bytes, idx).map_err(|e| corrupt(idx.offset, "metadata", e.to_string()))?;
+                    let m = mcap::read::metadata(&bytes, idx)
+                        .map_err(|e| corrupt(idx.offset, "metadata", e.to_string()))?;
                     metadata.push((m.name, m.metadata));
                 }
-                Tape { path: Arc::new(path.into()), bytes, summary, counts, metadata, profile, indexed: true, truncated: None }
+                Tape {
+                    path: Arc::new(path.into()),
+                    bytes,
+                    summary,
+                    counts,
+                    metadata,
+                    profile,
+                    indexed: true,
+                    truncated: None,
+                }
             }
             None => {
                 let s = recover::scan(&bytes).map_err(|(o, k, r)| corrupt(o, &k, r))?;
@@ -146,7 +170,16 @@ impl Tape {
                     ..Summary::default()
                 };
                 let truncated = s.truncated;
-                Tape { path: Arc::new(path.into()), bytes, summary, counts: s.counts, metadata: s.metadata, profile, indexed: false, truncated }
+                Tape {
+                    path: Arc::new(path.into()),
+                    bytes,
+                    summary,
+                    counts: s.counts,
+                    metadata: s.metadata,
+                    profile,
+                    indexed: false,
+                    truncated,
+                }
             }
         };
         Ok(tape)
@@ -195,7 +228,11 @@ impl Tape {
             .values()
             .map(|c| TopicInfo {
                 topic: c.topic.clone(),
-                type_name: c.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default(),
+                type_name: c
+                    .schema
+                    .as_ref()
+                    .map(|s| s.name.clone())
+                    .unwrap_or_default(),
                 message_encoding: c.message_encoding.clone(),
                 count: self.counts.get(&c.id).copied().unwrap_or(0),
                 metadata: c.metadata.clone(),
@@ -207,12 +244,19 @@ impl Tape {
 
     /// The type name of a topic, if the tape has it.
     pub fn topic_type(&self, topic: &str) -> Option<String> {
-        self.summary.channels.values().find(|c| c.topic == topic).and_then(|c| c.schema.as_ref().map(|s| s.name.clone()))
+        self.summary
+            .channels
+            .values()
+            .find(|c| c.topic == topic)
+            .and_then(|c| c.schema.as_ref().map(|s| s.name.clone()))
     }
 
     /// The first metadata record with this name.
     pub fn metadata(&self, name: &str) -> Option<&BTreeMap<String, String>> {
-        self.metadata.iter().find(|(n, _)| n == name).map(|(_, m)| m)
+        self.metadata
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, m)| m)
     }
 
     /// All metadata records, in file order.
@@ -223,27 +267,41 @@ impl Tape {
     /// The messages on `topics` (all topics when empty), in log-time order.
     pub fn messages(&self, topics: &[&str]) -> Result<Messages<'_>, TapeError> {
         let wanted: BTreeSet<String> = topics.iter().map(|t| t.to_string()).collect();
-        let present = self.summary.channels.values().any(|c| wanted.contains(&c.topic));
+        let present = self
+            .summary
+            .channels
+            .values()
+            .any(|c| wanted.contains(&c.topic));
         let mut options = IndexedReaderOptions::new().with_record_length_limit(MAX_RECORD);
         if !wanted.is_empty() {
             options = options.include_topics(wanted);
         }
         let reader = if topics.is_empty() || present {
-            Some(IndexedReader::new_with_options(&self.summary, options).map_err(|e| TapeError::Corrupt {
-                path: self.path.to_path_buf(),
-                offset: 0,
-                record: "chunk index".into(),
-                reason: e.to_string(),
-            })?)
+            Some(
+                IndexedReader::new_with_options(&self.summary, options).map_err(|e| {
+                    TapeError::Corrupt {
+                        path: self.path.to_path_buf(),
+                        offset: 0,
+                        record: "chunk index".into(),
+                        reason: e.to_string(),
+                    }
+                })?,
+            )
         } else {
             None
         };
-        Ok(Messages { tape: self, reader, chunk_at: 0 })
+        Ok(Messages {
+            tape: self,
+            reader,
+            chunk_at: 0,
+        })
     }
 
     /// Every message of one topic, decoded, with its log time (ns).
     pub fn read<M: RosMessage>(&self, topic: &str) -> Result<Vec<(u64, M)>, TapeError> {
-        self.messages(&[topic])?.map(|m| m.and_then(|m| Ok((m.log_time, m.decode::<M>()?)))).collect()
+        self.messages(&[topic])?
+            .map(|m| m.and_then(|m| Ok((m.log_time, m.decode::<M>()?))))
+            .collect()
     }
 
     /// The schema text of each topic (empty when a topic has no schema).
@@ -252,7 +310,11 @@ impl Tape {
             .channels
             .values()
             .map(|c| {
-                let text = c.schema.as_ref().map(|s| String::from_utf8_lossy(&s.data).into_owned()).unwrap_or_default();
+                let text = c
+                    .schema
+                    .as_ref()
+                    .map(|s| String::from_utf8_lossy(&s.data).into_owned())
+                    .unwrap_or_default();
                 (c.topic.clone(), text)
             })
             .collect()
@@ -271,9 +333,14 @@ enum HeaderError {
 use HeaderError::{Bad, Cut};
 
 fn read_profile(bytes: &[u8]) -> Result<String, HeaderError> {
-    let frame = bytes.get(8..17).ok_or_else(|| Cut("the file ends inside the header record".into()))?;
+    let frame = bytes
+        .get(8..17)
+        .ok_or_else(|| Cut("the file ends inside the header record".into()))?;
     if frame[0] != mcap::records::op::HEADER {
-        return Err(Bad(format!("the first record has opcode 0x{:02x}, not a header", frame[0])));
+        return Err(Bad(format!(
+            "the first record has opcode 0x{:02x}, not a header",
+            frame[0]
+        )));
     }
     let len = u64::from_le_bytes(frame[1..9].try_into().expect("8 bytes"));
     let body = usize::try_from(len)
@@ -295,7 +362,12 @@ pub struct Messages<'a> {
 
 impl Messages<'_> {
     fn corrupt(&self, reason: String) -> TapeError {
-        TapeError::Corrupt { path: self.tape.path.to_path_buf(), offset: self.chunk_at, record: "chunk".into(), reason }
+        TapeError::Corrupt {
+            path: self.tape.path.to_path_buf(),
+            offset: self.chunk_at,
+            record: "chunk".into(),
+            reason,
+        }
     }
 }
 
@@ -321,7 +393,11 @@ impl Iterator for Messages<'_> {
                         .and_then(|o| Some((o, o.checked_add(length)?)))
                         .and_then(|(o, e)| bytes.get(o..e));
                     let result = match data {
-                        Some(d) => self.reader.as_mut()?.insert_chunk_record_data(offset, d).map_err(|e| e.to_string()),
+                        Some(d) => self
+                            .reader
+                            .as_mut()?
+                            .insert_chunk_record_data(offset, d)
+                            .map_err(|e| e.to_string()),
                         None => Err("the chunk extends past the end of the file".into()),
                     };
                     if let Err(reason) = result {
@@ -338,7 +414,11 @@ impl Iterator for Messages<'_> {
                     };
                     return Some(Ok(RawMessage {
                         topic: channel.topic.clone(),
-                        type_name: channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default(),
+                        type_name: channel
+                            .schema
+                            .as_ref()
+                            .map(|s| s.name.clone())
+                            .unwrap_or_default(),
                         log_time: header.log_time,
                         publish_time: header.publish_time,
                         data,

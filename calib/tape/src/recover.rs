@@ -3,9 +3,9 @@
 
 use mcap::records::{op, ChunkIndex, Record};
 use mcap::{Channel, Schema};
-use std::io::Read;
 use std::borrow::Cow;
 use std::collections::{BTreeMap, HashMap};
+use std::io::Read;
 use std::sync::Arc;
 
 /// What a scan found: the index a summary would have given, and where the tape ends.
@@ -56,9 +56,14 @@ pub(crate) fn scan(bytes: &[u8]) -> Result<Scan, ScanError> {
         };
         let opcode = frame[0];
         let len = u64::from_le_bytes(frame[1..9].try_into().expect("8 bytes"));
-        let end = (pos as u64 + 9).checked_add(len).filter(|&e| e <= bytes.len() as u64);
+        let end = (pos as u64 + 9)
+            .checked_add(len)
+            .filter(|&e| e <= bytes.len() as u64);
         let Some(end) = end else {
-            s.truncated = Some((pos as u64, format!("the {} record is cut ({len} bytes declared)", kind(opcode))));
+            s.truncated = Some((
+                pos as u64,
+                format!("the {} record is cut ({len} bytes declared)", kind(opcode)),
+            ));
             break;
         };
         let body = &bytes[pos + 9..end as usize];
@@ -79,17 +84,22 @@ pub(crate) fn scan(bytes: &[u8]) -> Result<Scan, ScanError> {
                     uncompressed_size: header.uncompressed_size,
                 };
                 let inner = decompress(&header, &data).map_err(&fail)?;
-                let records = records_in(&inner).map_err(|(at, why)| fail(format!("at byte {at} inside the chunk: {why}")))?;
+                let records = records_in(&inner)
+                    .map_err(|(at, why)| fail(format!("at byte {at} inside the chunk: {why}")))?;
                 for r in records {
                     match r {
-                        Record::Message { header, .. } => *s.counts.entry(header.channel_id).or_default() += 1,
+                        Record::Message { header, .. } => {
+                            *s.counts.entry(header.channel_id).or_default() += 1
+                        }
                         other => add_definition(&mut s, &mut pending_channels, other),
                     }
                 }
                 s.chunk_indexes.push(index);
             }
             Record::Message { .. } => {
-                return Err(fail("messages outside chunks are not supported in a tape without a summary".into()))
+                return Err(fail(
+                    "messages outside chunks are not supported in a tape without a summary".into(),
+                ))
             }
             Record::Metadata(m) => s.metadata.push((m.name, m.metadata)),
             Record::DataEnd(_) | Record::Footer(_) => break,
@@ -106,10 +116,17 @@ pub(crate) fn scan(bytes: &[u8]) -> Result<Scan, ScanError> {
 fn add_definition(s: &mut Scan, pending: &mut Vec<mcap::records::Channel>, r: Record<'_>) {
     match r {
         Record::Schema { header, data } => {
-            let schema = Schema { id: header.id, name: header.name, encoding: header.encoding, data: Cow::Owned(data.into_owned()) };
+            let schema = Schema {
+                id: header.id,
+                name: header.name,
+                encoding: header.encoding,
+                data: Cow::Owned(data.into_owned()),
+            };
             s.schemas.insert(header.id, Arc::new(schema));
         }
-        Record::Channel(c) if s.schemas.contains_key(&c.schema_id) || c.schema_id == 0 => link_channel(s, c),
+        Record::Channel(c) if s.schemas.contains_key(&c.schema_id) || c.schema_id == 0 => {
+            link_channel(s, c)
+        }
         Record::Channel(c) => pending.push(c),
         _ => {}
     }
@@ -138,13 +155,18 @@ fn decompress(header: &mcap::records::ChunkHeader, data: &[u8]) -> Result<Vec<u8
         "lz4" => {
             let mut out = Vec::with_capacity(n as usize);
             let dec = lz4::Decoder::new(data).map_err(|e| format!("lz4: {e}"))?;
-            dec.take(n + 1).read_to_end(&mut out).map_err(|e| format!("lz4: {e}"))?;
+            dec.take(n + 1)
+                .read_to_end(&mut out)
+                .map_err(|e| format!("lz4: {e}"))?;
             out
         }
         other => return Err(format!("unknown compression {other:?}")),
     };
     if out.len() as u64 != n {
-        return Err(format!("decompressed to {} bytes, the chunk declares {n}", out.len()));
+        return Err(format!(
+            "decompressed to {} bytes, the chunk declares {n}",
+            out.len()
+        ));
     }
     Ok(out)
 }
@@ -154,11 +176,24 @@ fn records_in(buf: &[u8]) -> Result<Vec<Record<'_>>, (usize, String)> {
     let mut out = Vec::new();
     let mut pos = 0;
     while pos < buf.len() {
-        let frame = buf.get(pos..pos + 9).ok_or((pos, "a record header is cut".to_string()))?;
+        let frame = buf
+            .get(pos..pos + 9)
+            .ok_or((pos, "a record header is cut".to_string()))?;
         let len = u64::from_le_bytes(frame[1..9].try_into().expect("8 bytes"));
-        let end = usize::try_from(len).ok().and_then(|l| (pos + 9).checked_add(l)).filter(|&e| e <= buf.len());
-        let end = end.ok_or((pos, format!("a {} record of {len} bytes overruns the chunk", kind(frame[0]))))?;
-        out.push(mcap::parse_record(frame[0], &buf[pos + 9..end]).map_err(|e| (pos, e.to_string()))?);
+        let end = usize::try_from(len)
+            .ok()
+            .and_then(|l| (pos + 9).checked_add(l))
+            .filter(|&e| e <= buf.len());
+        let end = end.ok_or((
+            pos,
+            format!(
+                "a {} record of {len} bytes overruns the chunk",
+                kind(frame[0])
+            ),
+        ))?;
+        out.push(
+            mcap::parse_record(frame[0], &buf[pos + 9..end]).map_err(|e| (pos, e.to_string()))?,
+        );
         pos = end;
     }
     Ok(out)

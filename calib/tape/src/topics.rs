@@ -52,8 +52,10 @@ pub fn gt_camera_pose(cam: &str) -> String {
 pub fn camera_of(topic: &str) -> Option<&str> {
     let rest = topic.strip_prefix('/')?;
     let (cam, tail) = rest.split_once('/')?;
-    (tail.starts_with("color/") || tail.starts_with("depth/") || tail.starts_with("depth_registered/"))
-        .then_some(cam)
+    (tail.starts_with("color/")
+        || tail.starts_with("depth/")
+        || tail.starts_with("depth_registered/"))
+    .then_some(cam)
 }
 
 /// Frame names.

@@ -11,12 +11,18 @@ pub fn read_trajectory(tape: &Tape, topic: &str) -> Result<Trajectory, TapeError
     let poses: Vec<StampedPose> = if ty.ends_with("Odometry") {
         tape.read::<Odometry>(topic)?
             .into_iter()
-            .map(|(_, m)| StampedPose { t: m.header.stamp.to_secs_f64(), pose: m.pose.pose.to_iso() })
+            .map(|(_, m)| StampedPose {
+                t: m.header.stamp.to_secs_f64(),
+                pose: m.pose.pose.to_iso(),
+            })
             .collect()
     } else {
         tape.read::<PoseStamped>(topic)?
             .into_iter()
-            .map(|(_, m)| StampedPose { t: m.header.stamp.to_secs_f64(), pose: m.pose.to_iso() })
+            .map(|(_, m)| StampedPose {
+                t: m.header.stamp.to_secs_f64(),
+                pose: m.pose.to_iso(),
+            })
             .collect()
     };
     Ok(Trajectory::from_unordered(poses))

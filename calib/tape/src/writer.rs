@@ -36,7 +36,11 @@ pub struct TapeOptions {
 
 impl Default for TapeOptions {
     fn default() -> Self {
-        Self { compression: Compression::Lz4, chunk_size: 4 << 20, max_chunk_span_s: 1.0 }
+        Self {
+            compression: Compression::Lz4,
+            chunk_size: 4 << 20,
+            max_chunk_span_s: 1.0,
+        }
     }
 }
 
@@ -53,7 +57,10 @@ pub struct TapeWriter<W: Write + Seek = BufWriter<File>> {
 impl TapeWriter<BufWriter<File>> {
     /// Creates (or truncates) the tape file at `path`.
     pub fn create(path: &Path, options: TapeOptions) -> Result<Self, TapeError> {
-        let file = File::create(path).map_err(|source| TapeError::Io { path: path.into(), source })?;
+        let file = File::create(path).map_err(|source| TapeError::Io {
+            path: path.into(),
+            source,
+        })?;
         Self::new(BufWriter::with_capacity(1 << 20, file), path, options)
     }
 }
@@ -72,13 +79,26 @@ impl<W: Write + Seek> TapeWriter<W> {
             .compression(compression)
             .chunk_size(Some(options.chunk_size))
             .create(sink)
-            .map_err(|source| TapeError::Write { path: path.into(), source })?;
+            .map_err(|source| TapeError::Write {
+                path: path.into(),
+                source,
+            })?;
         let max_span_ns = (options.max_chunk_span_s.max(0.0) * 1e9) as u64;
-        Ok(Self { path: path.into(), mcap, channels: HashMap::new(), schemas: HashMap::new(), max_span_ns, chunk_start: None })
+        Ok(Self {
+            path: path.into(),
+            mcap,
+            channels: HashMap::new(),
+            schemas: HashMap::new(),
+            max_span_ns,
+            chunk_start: None,
+        })
     }
 
     fn werr(&self) -> impl Fn(mcap::McapError) -> TapeError + '_ {
-        move |source| TapeError::Write { path: self.path.clone(), source }
+        move |source| TapeError::Write {
+            path: self.path.clone(),
+            source,
+        }
     }
 
     /// Writes the `calibd.tape` metadata record. Call it first, so a cut tape still has it.
@@ -87,8 +107,15 @@ impl<W: Write + Seek> TapeWriter<W> {
     }
 
     /// Writes a named metadata record.
-    pub fn write_metadata(&mut self, name: &str, entries: &BTreeMap<String, String>) -> Result<(), TapeError> {
-        let meta = mcap::records::Metadata { name: name.to_string(), metadata: entries.clone() };
+    pub fn write_metadata(
+        &mut self,
+        name: &str,
+        entries: &BTreeMap<String, String>,
+    ) -> Result<(), TapeError> {
+        let meta = mcap::records::Metadata {
+            name: name.to_string(),
+            metadata: entries.clone(),
+        };
         self.mcap.write_metadata(&meta).map_err(self.werr())
     }
 
@@ -115,14 +142,25 @@ impl<W: Write + Seek> TapeWriter<W> {
                 id
             }
         };
-        let meta = BTreeMap::from([("offered_qos_profiles".to_string(), qos::offered_qos_profiles(topic, M::TYPE))]);
-        let id = self.mcap.add_channel(schema, topic, "cdr", &meta).map_err(self.werr())?;
+        let meta = BTreeMap::from([(
+            "offered_qos_profiles".to_string(),
+            qos::offered_qos_profiles(topic, M::TYPE),
+        )]);
+        let id = self
+            .mcap
+            .add_channel(schema, topic, "cdr", &meta)
+            .map_err(self.werr())?;
         self.channels.insert(topic.to_string(), (id, M::TYPE, 0));
         Ok((id, 0))
     }
 
     /// Writes one message. `log_time_ns` is the time of receipt; the header stamp is capture time.
-    pub fn write<M: RosMessage>(&mut self, topic: &str, log_time_ns: u64, msg: &M) -> Result<(), TapeError> {
+    pub fn write<M: RosMessage>(
+        &mut self,
+        topic: &str,
+        log_time_ns: u64,
+        msg: &M,
+    ) -> Result<(), TapeError> {
         let data = cdr::encode(msg).map_err(|reason| TapeError::Encode {
             topic: topic.into(),
             type_name: M::TYPE.into(),
@@ -132,7 +170,12 @@ impl<W: Write + Seek> TapeWriter<W> {
     }
 
     /// Writes an already CDR-encoded message of type `M`.
-    pub fn write_raw<M: RosMessage>(&mut self, topic: &str, log_time_ns: u64, cdr: &[u8]) -> Result<(), TapeError> {
+    pub fn write_raw<M: RosMessage>(
+        &mut self,
+        topic: &str,
+        log_time_ns: u64,
+        cdr: &[u8],
+    ) -> Result<(), TapeError> {
         let (channel_id, sequence) = self.channel_for::<M>(topic)?;
         match self.chunk_start {
             Some(t0) if log_time_ns.saturating_sub(t0) >= self.max_span_ns => {
@@ -142,8 +185,15 @@ impl<W: Write + Seek> TapeWriter<W> {
             None => self.chunk_start = Some(log_time_ns),
             _ => {}
         }
-        let header = mcap::records::MessageHeader { channel_id, sequence, log_time: log_time_ns, publish_time: log_time_ns };
-        self.mcap.write_to_known_channel(&header, cdr).map_err(self.werr())
+        let header = mcap::records::MessageHeader {
+            channel_id,
+            sequence,
+            log_time: log_time_ns,
+            publish_time: log_time_ns,
+        };
+        self.mcap
+            .write_to_known_channel(&header, cdr)
+            .map_err(self.werr())
     }
 
     /// Flushes the chunk being written to the file, so it survives a power cut.
@@ -155,6 +205,9 @@ impl<W: Write + Seek> TapeWriter<W> {
     pub fn finish(mut self) -> Result<(), TapeError> {
         self.mcap.finish().map_err(self.werr())?;
         let mut inner = self.mcap.into_inner();
-        inner.flush().map_err(|source| TapeError::Io { path: self.path.clone(), source })
+        inner.flush().map_err(|source| TapeError::Io {
+            path: self.path.clone(),
+            source,
+        })
     }
 }

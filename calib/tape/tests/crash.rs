@@ -9,7 +9,10 @@ use std::path::Path;
 
 /// For each chunk of the complete tape (read with the mcap crate directly): where its record
 /// ends and the (log time, channel, bytes) of its messages.
-fn chunks_of(bytes: &[u8]) -> Vec<(u64, Vec<(u64, String, Vec<u8>)>)> {
+/// A message as compared: log time, topic, bytes.
+type Msg = (u64, String, Vec<u8>);
+
+fn chunks_of(bytes: &[u8]) -> Vec<(u64, Vec<Msg>)> {
     let summary = mcap::Summary::read(bytes).unwrap().unwrap();
     summary
         .chunk_indexes
@@ -28,16 +31,29 @@ fn chunks_of(bytes: &[u8]) -> Vec<(u64, Vec<(u64, String, Vec<u8>)>)> {
         .collect()
 }
 
-fn read_all(name: &Path, bytes: Vec<u8>) -> Result<BTreeSet<(u64, String, Vec<u8>)>, String> {
+fn read_all(name: &Path, bytes: Vec<u8>) -> Result<BTreeSet<Msg>, String> {
     let tape = Tape::from_bytes(name, bytes).map_err(|e| e.to_string())?;
-    tape.messages(&[]).map_err(|e| e.to_string())?.map(|m| m.map(|m| (m.log_time, m.topic, m.data)).map_err(|e| e.to_string())).collect()
+    tape.messages(&[])
+        .map_err(|e| e.to_string())?
+        .map(|m| {
+            m.map(|m| (m.log_time, m.topic, m.data))
+                .map_err(|e| e.to_string())
+        })
+        .collect()
 }
 
 #[test]
 fn a_tape_cut_anywhere_keeps_every_complete_chunk() {
     let dir = calib_testdata::scratch("cut_tape");
     let path = dir.join("drive.mcap");
-    common::write_drive(&path, 3.0, TapeOptions { chunk_size: 64 << 10, ..TapeOptions::default() });
+    common::write_drive(
+        &path,
+        3.0,
+        TapeOptions {
+            chunk_size: 64 << 10,
+            ..TapeOptions::default()
+        },
+    );
     let full = std::fs::read(&path).unwrap();
     let chunks = chunks_of(&full);
     assert!(chunks.len() > 20, "want many chunks, got {}", chunks.len());
@@ -50,8 +66,11 @@ fn a_tape_cut_anywhere_keeps_every_complete_chunk() {
     }
     cuts.extend([8, 9, 20, full.len() - 1]);
     for cut in cuts {
-        let expected: BTreeSet<_> =
-            chunks.iter().filter(|(end, _)| *end as usize <= cut).flat_map(|(_, m)| m.iter().cloned()).collect();
+        let expected: BTreeSet<_> = chunks
+            .iter()
+            .filter(|(end, _)| *end as usize <= cut)
+            .flat_map(|(_, m)| m.iter().cloned())
+            .collect();
         let got = read_all(Path::new("cut.mcap"), full[..cut].to_vec())
             .unwrap_or_else(|e| panic!("cut at {cut}: {e}"));
         assert_eq!(got.len(), expected.len(), "cut at {cut}");
@@ -63,24 +82,44 @@ fn a_tape_cut_anywhere_keeps_every_complete_chunk() {
 fn cut_tape_reports_where_it_ends_and_keeps_its_metadata() {
     let dir = calib_testdata::scratch("cut_tape_meta");
     let path = dir.join("drive.mcap");
-    common::write_drive(&path, 1.0, TapeOptions { chunk_size: 32 << 10, ..TapeOptions::default() });
+    common::write_drive(
+        &path,
+        1.0,
+        TapeOptions {
+            chunk_size: 32 << 10,
+            ..TapeOptions::default()
+        },
+    );
     let full = std::fs::read(&path).unwrap();
     let tape = Tape::from_bytes(Path::new("cut.mcap"), full[..full.len() / 2].to_vec()).unwrap();
     let (offset, why) = tape.truncated().unwrap();
     assert!(*offset as usize <= full.len() / 2, "{offset}");
     assert!(why.contains("cut"), "{why}");
     assert!(tape.metadata(calib_tape::TAPE_METADATA).is_some());
-    assert!(tape.topics().iter().any(|t| t.topic == "/scan" && t.count > 0));
+    assert!(tape
+        .topics()
+        .iter()
+        .any(|t| t.topic == "/scan" && t.count > 0));
 }
 
 #[test]
 fn damaged_tapes_give_errors_with_offsets_never_panics() {
     let dir = calib_testdata::scratch("damaged_tape");
     let path = dir.join("drive.mcap");
-    common::write_drive(&path, 1.0, TapeOptions { chunk_size: 32 << 10, ..TapeOptions::default() });
+    common::write_drive(
+        &path,
+        1.0,
+        TapeOptions {
+            chunk_size: 32 << 10,
+            ..TapeOptions::default()
+        },
+    );
     let full = std::fs::read(&path).unwrap();
     // Not an MCAP file at all.
-    let e = Tape::from_bytes(Path::new("x.mcap"), b"hello world, not a tape".to_vec()).err().unwrap().to_string();
+    let e = Tape::from_bytes(Path::new("x.mcap"), b"hello world, not a tape".to_vec())
+        .err()
+        .unwrap()
+        .to_string();
     assert!(e.contains("x.mcap: corrupt magic record at byte 0"), "{e}");
     // A damaged chunk length in a tape without summary: named by offset.
     let chunks = chunks_of(&full);
@@ -127,7 +166,8 @@ fn a_slow_tape_cut_anywhere_loses_at_most_the_last_second() {
         let t = k as f64 * 0.01;
         w.write("/odom", k * 10_000_000, &common::odom(t)).unwrap();
         if k % 4 == 0 {
-            w.write("/scan", k * 10_000_000, &common::scan(t, k as usize)).unwrap();
+            w.write("/scan", k * 10_000_000, &common::scan(t, k as usize))
+                .unwrap();
         }
     }
     w.finish().unwrap();
@@ -141,8 +181,19 @@ fn a_slow_tape_cut_anywhere_loses_at_most_the_last_second() {
         let last = got.iter().map(|m| m.0).max().unwrap_or(0);
         let fraction = cut as f64 / full.len() as f64;
         let expected_at_least = (fraction * 10.0 - 2.0).max(0.0);
-        assert!(last as f64 * 1e-9 >= expected_at_least, "cut at {cut}: last kept {last}");
+        assert!(
+            last as f64 * 1e-9 >= expected_at_least,
+            "cut at {cut}: last kept {last}"
+        );
         let odom_kept = got.iter().filter(|m| m.1 == "/odom").count() as u64;
-        assert_eq!(odom_kept, if got.is_empty() { 0 } else { last / 10_000_000 + 1 }, "no gaps in what is kept");
+        assert_eq!(
+            odom_kept,
+            if got.is_empty() {
+                0
+            } else {
+                last / 10_000_000 + 1
+            },
+            "no gaps in what is kept"
+        );
     }
 }

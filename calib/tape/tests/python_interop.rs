@@ -26,7 +26,9 @@ fn python(args: &[&str]) {
 fn ours(m: &RawMessage) -> Value {
     let v = match m.type_name.as_str() {
         "sensor_msgs/msg/Image" => serde_json::to_value(m.decode::<Image>().unwrap()),
-        "sensor_msgs/msg/CompressedImage" => serde_json::to_value(m.decode::<CompressedImage>().unwrap()),
+        "sensor_msgs/msg/CompressedImage" => {
+            serde_json::to_value(m.decode::<CompressedImage>().unwrap())
+        }
         "sensor_msgs/msg/CameraInfo" => serde_json::to_value(m.decode::<CameraInfo>().unwrap()),
         "sensor_msgs/msg/LaserScan" => serde_json::to_value(m.decode::<LaserScan>().unwrap()),
         "nav_msgs/msg/Odometry" => serde_json::to_value(m.decode::<Odometry>().unwrap()),
@@ -44,7 +46,10 @@ fn bytes_as_hex(v: Value) -> Value {
             map.into_iter()
                 .map(|(k, v)| match (&k[..], &v) {
                     ("data", Value::Array(a)) => {
-                        let hex: String = a.iter().map(|b| format!("{:02x}", b.as_u64().unwrap())).collect();
+                        let hex: String = a
+                            .iter()
+                            .map(|b| format!("{:02x}", b.as_u64().unwrap()))
+                            .collect();
                         (k, Value::String(hex))
                     }
                     _ => (k, bytes_as_hex(v)),
@@ -60,10 +65,17 @@ fn same(a: &Value, b: &Value, path: &str) {
     match (a, b) {
         (Value::Number(x), Value::Number(y)) => {
             let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
-            assert!((x - y).abs() <= 1e-6 * x.abs().max(1.0), "{path}: {x} != {y}");
+            assert!(
+                (x - y).abs() <= 1e-6 * x.abs().max(1.0),
+                "{path}: {x} != {y}"
+            );
         }
         (Value::Object(x), Value::Object(y)) => {
-            assert_eq!(x.keys().collect::<Vec<_>>(), y.keys().collect::<Vec<_>>(), "{path}: fields");
+            assert_eq!(
+                x.keys().collect::<Vec<_>>(),
+                y.keys().collect::<Vec<_>>(),
+                "{path}: fields"
+            );
             for (k, v) in x {
                 same(v, &y[k], &format!("{path}.{k}"));
             }
@@ -103,19 +115,37 @@ fn the_official_reader_decodes_every_message_we_write() {
         same(&ours(m), &t["msg"], &m.topic);
         types.insert(m.type_name.clone());
     }
-    assert_eq!(types.len(), ALL_TYPES.len(), "every message type checked: {types:?}");
+    assert_eq!(
+        types.len(),
+        ALL_TYPES.len(),
+        "every message type checked: {types:?}"
+    );
 }
 
 #[test]
 fn we_read_what_the_official_writer_writes() {
     let dir = calib_testdata::scratch("py_write");
-    let schemas: serde_json::Map<String, Value> = [LaserScan::TYPE, Odometry::TYPE, Image::TYPE, DriveEvent::TYPE]
-        .iter()
-        .map(|t| (t.to_string(), Value::String(schema_text(t))))
-        .collect();
-    let (sj, tape_path, out) = (dir.join("schemas.json"), dir.join("py.mcap"), dir.join("written.json"));
+    let schemas: serde_json::Map<String, Value> = [
+        LaserScan::TYPE,
+        Odometry::TYPE,
+        Image::TYPE,
+        DriveEvent::TYPE,
+    ]
+    .iter()
+    .map(|t| (t.to_string(), Value::String(schema_text(t))))
+    .collect();
+    let (sj, tape_path, out) = (
+        dir.join("schemas.json"),
+        dir.join("py.mcap"),
+        dir.join("written.json"),
+    );
     std::fs::write(&sj, Value::Object(schemas).to_string()).unwrap();
-    python(&["write", sj.to_str().unwrap(), tape_path.to_str().unwrap(), out.to_str().unwrap()]);
+    python(&[
+        "write",
+        sj.to_str().unwrap(),
+        tape_path.to_str().unwrap(),
+        out.to_str().unwrap(),
+    ]);
     let written: Vec<Value> = serde_json::from_str(&std::fs::read_to_string(out).unwrap()).unwrap();
     let tape = Tape::open(&tape_path).unwrap();
     assert_eq!(tape.profile(), "ros2");
@@ -130,7 +160,9 @@ fn we_read_what_the_official_writer_writes() {
 
 #[test]
 fn we_read_the_ros2_bag_as_the_official_reader_does() {
-    let Some(bag) = calib_testdata::shared("mcap/nav2_turtlebot.mcap", "ros2_bag_interop") else { return };
+    let Some(bag) = calib_testdata::shared("mcap/nav2_turtlebot.mcap", "ros2_bag_interop") else {
+        return;
+    };
     let tape = Tape::open(&bag).unwrap();
     assert_eq!(tape.profile(), "ros2");
     assert!(tape.indexed());
@@ -139,11 +171,21 @@ fn we_read_the_ros2_bag_as_the_official_reader_does() {
     let link = calib_testdata::scratch("ros2_bag").join("bag.mcap");
     std::os::unix::fs::symlink(bag.canonicalize().unwrap(), &link).unwrap();
     let theirs = decoded_by_python(&link, &topics);
-    let mine: Vec<RawMessage> = tape.messages(&topics).unwrap().map(Result::unwrap).collect();
+    let mine: Vec<RawMessage> = tape
+        .messages(&topics)
+        .unwrap()
+        .map(Result::unwrap)
+        .collect();
     assert_eq!(mine.iter().filter(|m| m.topic == "/odom").count(), 2639);
     assert_eq!(theirs.len(), mine.len());
     for (t, m) in theirs.iter().zip(&mine) {
-        assert_eq!((t["topic"].as_str().unwrap(), t["log_time"].as_u64().unwrap()), (m.topic.as_str(), m.log_time));
+        assert_eq!(
+            (
+                t["topic"].as_str().unwrap(),
+                t["log_time"].as_u64().unwrap()
+            ),
+            (m.topic.as_str(), m.log_time)
+        );
         same(&ours(m), &t["msg"], &m.topic);
     }
 }

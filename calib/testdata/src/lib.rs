@@ -34,7 +34,11 @@ pub fn shared(rel: &str, test: &str) -> Option<PathBuf> {
     }
     eprintln!("{reason}");
     let log = workspace_root().join("target/skipped-tests.txt");
-    if let Ok(mut f) = std::fs::OpenOptions::new().create(true).append(true).open(log) {
+    if let Ok(mut f) = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(log)
+    {
         let _ = writeln!(f, "{reason}");
     }
     None

@@ -222,6 +222,14 @@ fn emit(
 fn points_of_tape(path: &Path) -> anyhow::Result<Vec<calib_metrics::ReferencePoint>> {
     let tape = calib_tape::Tape::open(path)?;
     let events = calib_tape::trajectory::reference_points(&tape)?;
-    anyhow::ensure!(!events.is_empty(), "{}: no reference-point events on {}", path.display(), calib_tape::topics::EVENTS);
-    Ok(events.into_iter().map(|(t, name, x, y)| calib_metrics::ReferencePoint { name, x, y, t }).collect())
+    anyhow::ensure!(
+        !events.is_empty(),
+        "{}: no reference-point events on {}",
+        path.display(),
+        calib_tape::topics::EVENTS
+    );
+    Ok(events
+        .into_iter()
+        .map(|(t, name, x, y)| calib_metrics::ReferencePoint { name, x, y, t })
+        .collect())
 }

@@ -25,6 +25,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         anyhow::bail!("{}: no poses on {}", a.tape.display(), a.topic);
     }
     calib_geom::write_tum(&a.output, &traj)?;
-    println!("wrote {} poses of {} to {}", traj.len(), a.topic, a.output.display());
+    println!(
+        "wrote {} poses of {} to {}",
+        traj.len(),
+        a.topic,
+        a.output.display()
+    );
     Ok(())
 }

@@ -46,7 +46,11 @@ fn intrinsics(s: &str) -> anyhow::Result<Intrinsics> {
     if let Some(i) = tum::preset(s) {
         return Ok(i);
     }
-    let v: Vec<f64> = s.split(',').map(|x| x.trim().parse()).collect::<Result<_, _>>().with_context(|| format!("--intrinsics {s:?}"))?;
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse())
+        .collect::<Result<_, _>>()
+        .with_context(|| format!("--intrinsics {s:?}"))?;
     match v[..] {
         [fx, fy, cx, cy] => Ok(Intrinsics { fx, fy, cx, cy }),
         _ => bail!("--intrinsics wants a preset (fr1, fr2, fr3) or fx,fy,cx,cy; got {s:?}"),
@@ -57,12 +61,18 @@ fn intrinsics(s: &str) -> anyhow::Result<Intrinsics> {
 pub fn run(a: Args) -> anyhow::Result<()> {
     let report: ImportReport = match a.kind {
         Kind::Carmen => {
-            let o = carmen::CarmenOptions { poses_are_reference: a.reference, ..Default::default() };
+            let o = carmen::CarmenOptions {
+                poses_are_reference: a.reference,
+                ..Default::default()
+            };
             carmen::import(&a.src, &a.output, &o)?
         }
         Kind::Breezyslam => breezyslam::import(&a.src, &a.output, &Default::default())?,
         Kind::Tum => {
-            let i = a.intrinsics.as_deref().context("TUM folders need --intrinsics (fr1, fr2, fr3 or fx,fy,cx,cy)")?;
+            let i = a
+                .intrinsics
+                .as_deref()
+                .context("TUM folders need --intrinsics (fr1, fr2, fr3 or fx,fy,cx,cy)")?;
             tum::import(&a.src, &a.output, &a.camera, intrinsics(i)?)?
         }
         Kind::SevenScenes => sevenscenes::import(&a.src, &a.output, &a.camera, a.rate)?,

@@ -30,9 +30,15 @@ pub struct Args {
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("`{s}` is not WxH"))?;
-    let w = w.parse().map_err(|_| format!("width `{w}` is not a number"))?;
-    let h = h.parse().map_err(|_| format!("height `{h}` is not a number"))?;
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("`{s}` is not WxH"))?;
+    let w = w
+        .parse()
+        .map_err(|_| format!("width `{w}` is not a number"))?;
+    let h = h
+        .parse()
+        .map_err(|_| format!("height `{h}` is not a number"))?;
     Ok((w, h))
 }
 
@@ -44,7 +50,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let depth = DepthImage::load_png(&args.depth)?;
     let reg = Registration::new(model)?;
-    let mut out = reg.register(&depth).with_context(|| format!("registering {}", args.depth.display()))?;
+    let mut out = reg
+        .register(&depth)
+        .with_context(|| format!("registering {}", args.depth.display()))?;
     if args.filter_occluded {
         reg.filter_occluded(&mut out, 0.03);
     }
@@ -61,9 +69,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let color_img = load_rgb(color)?;
         let (cw, ch) = color_img.dimensions();
         if cw * out.height != ch * out.width {
-            bail!("{}: {cw}x{ch} does not have the aspect of the registered {}x{}", color.display(), out.width, out.height);
+            bail!(
+                "{}: {cw}x{ch} does not have the aspect of the registered {}x{}",
+                color.display(),
+                out.width,
+                out.height
+            );
         }
-        let stem = args.output.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let stem = args
+            .output
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let path = args.output.with_file_name(format!("{stem}_overlay.png"));
         save_rgb(&overlay(&color_img, &out, 0.5), &path)?;
         println!("{}: overlay on {}", path.display(), color.display());

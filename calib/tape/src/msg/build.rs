@@ -1,6 +1,9 @@
 //! Constructors for the messages every producer of tapes writes (importers, simulator, drivers).
 
-use super::{CameraInfo, Header, Odometry, Pose, PoseStamped, TFMessage, Transform, TransformStamped, Twist, Vector3};
+use super::{
+    CameraInfo, Header, Odometry, Pose, PoseStamped, TFMessage, Transform, TransformStamped, Twist,
+    Vector3,
+};
 use calib_geom::{Pose2, Pose3};
 
 impl Odometry {
@@ -13,7 +16,18 @@ impl Odometry {
             ..Default::default()
         };
         m.pose.pose = Pose::from_iso(&pose.to_iso3());
-        m.twist.twist = Twist { linear: Vector3 { x: v, y: 0.0, z: 0.0 }, angular: Vector3 { x: 0.0, y: 0.0, z: w } };
+        m.twist.twist = Twist {
+            linear: Vector3 {
+                x: v,
+                y: 0.0,
+                z: 0.0,
+            },
+            angular: Vector3 {
+                x: 0.0,
+                y: 0.0,
+                z: w,
+            },
+        };
         m
     }
 
@@ -26,13 +40,27 @@ impl Odometry {
 impl CameraInfo {
     /// A pinhole camera with plumb_bob distortion `d` (k1, k2, p1, p2, k3; empty for none).
     #[allow(clippy::too_many_arguments)]
-    pub fn pinhole(stamp_s: f64, frame: &str, width: u32, height: u32, fx: f64, fy: f64, cx: f64, cy: f64, d: &[f64]) -> CameraInfo {
+    pub fn pinhole(
+        stamp_s: f64,
+        frame: &str,
+        width: u32,
+        height: u32,
+        fx: f64,
+        fy: f64,
+        cx: f64,
+        cy: f64,
+        d: &[f64],
+    ) -> CameraInfo {
         CameraInfo {
             header: Header::new(stamp_s, frame),
             width,
             height,
             distortion_model: "plumb_bob".into(),
-            d: if d.is_empty() { vec![0.0; 5] } else { d.to_vec() },
+            d: if d.is_empty() {
+                vec![0.0; 5]
+            } else {
+                d.to_vec()
+            },
             k: [fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0],
             r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
             p: [fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0],
@@ -67,6 +95,9 @@ impl TFMessage {
 impl PoseStamped {
     /// A pose of `child` in `frame` at `stamp_s`.
     pub fn at(stamp_s: f64, frame: &str, pose: &Pose3) -> PoseStamped {
-        PoseStamped { header: Header::new(stamp_s, frame), pose: Pose::from_iso(pose) }
+        PoseStamped {
+            header: Header::new(stamp_s, frame),
+            pose: Pose::from_iso(pose),
+        }
     }
 }

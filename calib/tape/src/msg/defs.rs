@@ -101,7 +101,9 @@ const DEFS: &[Def] = &[
 ];
 
 fn find(name: &str) -> &'static Def {
-    DEFS.iter().find(|d| d.name == name).unwrap_or_else(|| panic!("no definition for {name}"))
+    DEFS.iter()
+        .find(|d| d.name == name)
+        .unwrap_or_else(|| panic!("no definition for {name}"))
 }
 
 /// The full `ros2msg` schema text of a message type given as `pkg/msg/Name`.
@@ -135,7 +137,12 @@ mod tests {
     #[test]
     fn every_dependency_appears_once() {
         let s = schema_text("nav_msgs/msg/Odometry");
-        for dep in ["std_msgs/Header", "builtin_interfaces/Time", "geometry_msgs/Pose", "geometry_msgs/Vector3"] {
+        for dep in [
+            "std_msgs/Header",
+            "builtin_interfaces/Time",
+            "geometry_msgs/Pose",
+            "geometry_msgs/Vector3",
+        ] {
             assert_eq!(s.matches(&format!("MSG: {dep}\n")).count(), 1, "{dep}");
         }
         assert!(s.starts_with("std_msgs/Header header\n"));

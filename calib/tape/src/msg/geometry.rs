@@ -7,7 +7,12 @@ impl Quaternion {
     /// From a unit quaternion.
     pub fn from_unit(q: &UnitQuaternion<f64>) -> Self {
         let q = q.quaternion();
-        Self { x: q.i, y: q.j, z: q.k, w: q.w }
+        Self {
+            x: q.i,
+            y: q.j,
+            z: q.k,
+            w: q.w,
+        }
     }
 
     /// To a unit quaternion (normalized).
@@ -20,7 +25,14 @@ impl Pose {
     /// From an SE(3) transform.
     pub fn from_iso(p: &Isometry3<f64>) -> Self {
         let t = p.translation.vector;
-        Self { position: Point { x: t.x, y: t.y, z: t.z }, orientation: Quaternion::from_unit(&p.rotation) }
+        Self {
+            position: Point {
+                x: t.x,
+                y: t.y,
+                z: t.z,
+            },
+            orientation: Quaternion::from_unit(&p.rotation),
+        }
     }
 
     /// To an SE(3) transform.
@@ -34,7 +46,14 @@ impl Transform {
     /// From an SE(3) transform.
     pub fn from_iso(p: &Isometry3<f64>) -> Self {
         let t = p.translation.vector;
-        Self { translation: Vector3 { x: t.x, y: t.y, z: t.z }, rotation: Quaternion::from_unit(&p.rotation) }
+        Self {
+            translation: Vector3 {
+                x: t.x,
+                y: t.y,
+                z: t.z,
+            },
+            rotation: Quaternion::from_unit(&p.rotation),
+        }
     }
 
     /// To an SE(3) transform.

@@ -34,7 +34,10 @@ pub struct Time {
 impl Time {
     /// From nanoseconds since the epoch.
     pub fn from_nanos(ns: u64) -> Self {
-        Self { sec: (ns / 1_000_000_000) as i32, nanosec: (ns % 1_000_000_000) as u32 }
+        Self {
+            sec: (ns / 1_000_000_000) as i32,
+            nanosec: (ns % 1_000_000_000) as u32,
+        }
     }
 
     /// Nanoseconds since the epoch (0 for negative times).
@@ -46,7 +49,10 @@ impl Time {
     pub fn from_secs_f64(t: f64) -> Self {
         let ns = (t * 1e9).round();
         let sec = (ns / 1e9).floor();
-        Self { sec: sec as i32, nanosec: (ns - sec * 1e9) as u32 }
+        Self {
+            sec: sec as i32,
+            nanosec: (ns - sec * 1e9) as u32,
+        }
     }
 
     /// As seconds.
@@ -67,7 +73,10 @@ pub struct Header {
 impl Header {
     /// A header from a stamp in seconds and a frame name.
     pub fn new(stamp_s: f64, frame_id: &str) -> Self {
-        Self { stamp: Time::from_secs_f64(stamp_s), frame_id: frame_id.to_string() }
+        Self {
+            stamp: Time::from_secs_f64(stamp_s),
+            frame_id: frame_id.to_string(),
+        }
     }
 }
 
@@ -211,7 +220,12 @@ pub struct Quaternion {
 
 impl Default for Quaternion {
     fn default() -> Self {
-        Self { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }
+        Self {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+            w: 1.0,
+        }
     }
 }
 
@@ -255,13 +269,19 @@ pub struct TwistWithCovariance {
 
 impl Default for PoseWithCovariance {
     fn default() -> Self {
-        Self { pose: Pose::default(), covariance: [0.0; 36] }
+        Self {
+            pose: Pose::default(),
+            covariance: [0.0; 36],
+        }
     }
 }
 
 impl Default for TwistWithCovariance {
     fn default() -> Self {
-        Self { twist: Twist::default(), covariance: [0.0; 36] }
+        Self {
+            twist: Twist::default(),
+            covariance: [0.0; 36],
+        }
     }
 }
 

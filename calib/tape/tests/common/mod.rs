@@ -39,13 +39,33 @@ pub fn odom(t: f64) -> Odometry {
         child_frame_id: topics::frame::BASE_LINK.into(),
         pose: PoseWithCovariance {
             pose: Pose {
-                position: Point { x: 0.2 * t, y: 0.01 * t * t, z: 0.0 },
-                orientation: Quaternion { x: 0.0, y: 0.0, z: (0.05 * t).sin(), w: (0.05 * t).cos() },
+                position: Point {
+                    x: 0.2 * t,
+                    y: 0.01 * t * t,
+                    z: 0.0,
+                },
+                orientation: Quaternion {
+                    x: 0.0,
+                    y: 0.0,
+                    z: (0.05 * t).sin(),
+                    w: (0.05 * t).cos(),
+                },
             },
             covariance: cov,
         },
         twist: TwistWithCovariance {
-            twist: Twist { linear: Vector3 { x: 0.2, y: 0.0, z: 0.0 }, angular: Vector3 { x: 0.0, y: 0.0, z: 0.1 } },
+            twist: Twist {
+                linear: Vector3 {
+                    x: 0.2,
+                    y: 0.0,
+                    z: 0.0,
+                },
+                angular: Vector3 {
+                    x: 0.0,
+                    y: 0.0,
+                    z: 0.1,
+                },
+            },
             covariance: cov,
         },
     }
@@ -53,7 +73,10 @@ pub fn odom(t: f64) -> Odometry {
 
 pub fn depth(t: f64, i: usize) -> Image {
     let (w, h) = (160u32, 120u32);
-    let data: Vec<u8> = (0..w * h).map(|k| ((k as usize * 7 + i) % 4000) as u16).flat_map(u16::to_le_bytes).collect();
+    let data: Vec<u8> = (0..w * h)
+        .map(|k| ((k as usize * 7 + i) % 4000) as u16)
+        .flat_map(u16::to_le_bytes)
+        .collect();
     Image {
         header: header(t, &topics::frame::depth_optical("xtion")),
         height: h,
@@ -74,7 +97,9 @@ pub fn color(t: f64, i: usize) -> Image {
         encoding: "rgb8".into(),
         is_bigendian: 0,
         step: w * 3,
-        data: (0..w * h * 3).map(|k| ((k as usize + i) % 251) as u8).collect(),
+        data: (0..w * h * 3)
+            .map(|k| ((k as usize + i) % 251) as u8)
+            .collect(),
     }
 }
 
@@ -95,10 +120,18 @@ pub fn info(t: f64) -> CameraInfo {
         d: vec![0.1, -0.2, 0.001, 0.002, 0.03],
         k: [525.0, 0.0, 319.5, 0.0, 525.0, 239.5, 0.0, 0.0, 1.0],
         r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-        p: [525.0, 0.0, 319.5, 0.0, 0.0, 525.0, 239.5, 0.0, 0.0, 0.0, 1.0, 0.0],
+        p: [
+            525.0, 0.0, 319.5, 0.0, 0.0, 525.0, 239.5, 0.0, 0.0, 0.0, 1.0, 0.0,
+        ],
         binning_x: 0,
         binning_y: 0,
-        roi: RegionOfInterest { x_offset: 1, y_offset: 2, height: 3, width: 4, do_rectify: true },
+        roi: RegionOfInterest {
+            x_offset: 1,
+            y_offset: 2,
+            height: 3,
+            width: 4,
+            do_rectify: true,
+        },
     }
 }
 
@@ -106,17 +139,38 @@ pub fn tf_static() -> TFMessage {
     let mount = |child: &str, x: f64| TransformStamped {
         header: header(0.0, topics::frame::BASE_LINK),
         child_frame_id: child.into(),
-        transform: Transform { translation: Vector3 { x, y: 0.05, z: 1.15 }, rotation: Quaternion::default() },
+        transform: Transform {
+            translation: Vector3 {
+                x,
+                y: 0.05,
+                z: 1.15,
+            },
+            rotation: Quaternion::default(),
+        },
     };
-    TFMessage { transforms: vec![mount(topics::frame::LASER, 0.1), mount(&topics::frame::camera_link("xtion"), 0.08)] }
+    TFMessage {
+        transforms: vec![
+            mount(topics::frame::LASER, 0.1),
+            mount(&topics::frame::camera_link("xtion"), 0.08),
+        ],
+    }
 }
 
 pub fn gt(t: f64) -> PoseStamped {
-    PoseStamped { header: header(t, topics::frame::MAP), pose: odom(t).pose.pose }
+    PoseStamped {
+        header: header(t, topics::frame::MAP),
+        pose: odom(t).pose.pose,
+    }
 }
 
 pub fn event(t: f64, kind: u8, name: &str) -> DriveEvent {
-    DriveEvent { header: header(t, topics::frame::MAP), kind, name: name.into(), x: 1.5, y: -2.25 }
+    DriveEvent {
+        header: header(t, topics::frame::MAP),
+        kind,
+        name: name.into(),
+        x: 1.5,
+        y: -2.25,
+    }
 }
 
 /// Writes `seconds` of drive at nominal rates, returning every message as written.
@@ -124,7 +178,11 @@ pub fn write_drive(path: &Path, seconds: f64, options: TapeOptions) -> Vec<Writt
     let mut w = TapeWriter::create(path, options).unwrap();
     w.write_info(&TapeInfo {
         robot: "testbot".into(),
-        devices: vec![DeviceInfo { name: "xtion".into(), model: "Xtion PRO LIVE".into(), serial: "1234".into() }],
+        devices: vec![DeviceInfo {
+            name: "xtion".into(),
+            model: "Xtion PRO LIVE".into(),
+            serial: "1234".into(),
+        }],
         software_version: calib_tape::software_version(),
         config_toml: "[robot]\nname = \"testbot\"\n".into(),
     })
@@ -157,10 +215,18 @@ pub fn write_drive(path: &Path, seconds: f64, options: TapeOptions) -> Vec<Writt
             put!(topics::color_compressed("kinect2"), t, jpeg(t, k));
         }
         if k == steps / 2 {
-            put!(topics::EVENTS, t, event(t, DriveEvent::REFERENCE_POINT, "door"));
+            put!(
+                topics::EVENTS,
+                t,
+                event(t, DriveEvent::REFERENCE_POINT, "door")
+            );
         }
     }
-    put!(topics::EVENTS, seconds, event(seconds, DriveEvent::FINISHED, ""));
+    put!(
+        topics::EVENTS,
+        seconds,
+        event(seconds, DriveEvent::FINISHED, "")
+    );
     w.finish().unwrap();
     out.sort_by_key(|m| m.1);
     out
