@@ -49,13 +49,17 @@ pub struct SlamConfig {
     pub max_urange: f64,
     /// Occupancy threshold (hits/visits) of a cell the matcher treats as a wall (GMapping `fullnessThreshold`, 0.1).
     pub occ_threshold: f64,
-    /// Proposal: number of sample poses on each side of the match per axis (0 = take the match itself; 1 = a 3×3×3 set).
+    /// Proposal: number of sample poses on each side of the match per axis (0 = take the match itself;
+    /// 1 = a star of 7 poses: the match and one step either side along x, y and θ).
     /// With 1, the pose is drawn from the Gaussian fitted to likelihood × motion over the set (Grisetti 2007).
     pub proposal_half_width: i32,
     /// Spacing of the proposal samples in metres (default 0.01).
     pub proposal_lstep: f64,
     /// Spacing of the proposal samples in radians (default 0.005).
     pub proposal_astep: f64,
+    /// Score a beam by its distance to the line through the two nearest wall means in the window
+    /// instead of to the nearest mean (removes the cell-size sawtooth along walls; not in GMapping). Default false.
+    pub point_to_line: bool,
     /// Seed of the per-particle random streams.
     pub seed: u64,
     /// Refuse a laser mount tilted more than this many radians from level (default 0.02 ≈ 1.1°).
@@ -89,6 +93,7 @@ impl Default for SlamConfig {
             proposal_half_width: 1,
             proposal_lstep: 0.01,
             proposal_astep: 0.005,
+            point_to_line: false,
             seed: 0,
             max_laser_tilt: 0.02,
         }

@@ -29,6 +29,14 @@ impl Default for Drift {
 }
 
 impl Drift {
+    /// Replaces the odometry of every scan of `input` by its drifted version.
+    pub fn apply_to(&self, input: &mut crate::SlamInput) {
+        let odom: Vec<Pose2> = input.scans.iter().map(|s| s.odom).collect();
+        for (s, o) in input.scans.iter_mut().zip(self.apply(&odom)) {
+            s.odom = o;
+        }
+    }
+
     /// Re-integrates the odometry steps of `poses` with the errors: each step `(dx, dy, dθ)` becomes
     /// `((1+scale)(1+n_t)·dx, (1+scale)(1+n_t)·dy, dθ + heading_per_metre·d + n_r·√d)` with `d` the step
     /// length; the first pose is kept.

@@ -11,24 +11,37 @@ use std::sync::Arc;
 
 /// Tiles are `TILE × TILE` cells.
 pub const TILE_SHIFT: i32 = 5;
-const TILE: i32 = 1 << TILE_SHIFT;
+/// Tile side in cells.
+pub const TILE: i32 = 1 << TILE_SHIFT;
 const TILE_MASK: i32 = TILE - 1;
 
 /// One cell: how often beams ended in it (`hits`) or crossed it (`visits` counts both), and the
-/// sum of the hit positions relative to the cell centre (so the mean stays precise anywhere).
+/// running mean of the hit positions relative to the cell centre (precise anywhere in the map).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Cell {
     /// Beams that ended here.
     pub hits: u32,
     /// Beams that ended here or passed through.
     pub visits: u32,
-    /// Sum of hit x offsets from the cell centre, metres.
-    pub sx: f32,
-    /// Sum of hit y offsets from the cell centre, metres.
-    pub sy: f32,
+    /// Mean hit x offset from the cell centre, metres.
+    pub mx: f32,
+    /// Mean hit y offset from the cell centre, metres.
+    pub my: f32,
 }
 
 impl Cell {
+    /// True when `hits / visits > th` (a wall for the matcher).
+    #[inline]
+    pub fn is_wall(&self, th: f64) -> bool {
+        self.hits as f64 > th * self.visits as f64
+    }
+
+    /// True when seen and `hits / visits ≥ th`.
+    #[inline]
+    pub fn is_not_free(&self, th: f64) -> bool {
+        self.visits > 0 && self.hits as f64 >= th * self.visits as f64
+    }
+
     /// Occupancy `hits / visits`, or -1 for a cell never seen.
     #[inline]
     pub fn occupancy(&self) -> f64 {
@@ -40,14 +53,39 @@ impl Cell {
     }
 }
 
-type Tile = [Cell; (TILE * TILE) as usize];
+/// A square block of cells, row-major.
+pub type Tile = [Cell; (TILE * TILE) as usize];
 
-const EMPTY: Cell = Cell { hits: 0, visits: 0, sx: 0.0, sy: 0.0 };
+/// Index of cell `(ix, iy)` inside its tile.
+#[inline]
+pub fn tile_index(ix: i32, iy: i32) -> usize {
+    ((iy & TILE_MASK) * TILE + (ix & TILE_MASK)) as usize
+}
+
+/// Position `(lx, ly)` of cell `(ix, iy)` inside its tile.
+#[inline]
+pub fn in_tile(ix: i32, iy: i32) -> (i32, i32) {
+    (ix & TILE_MASK, iy & TILE_MASK)
+}
+
+/// `floor` as i32 without a libm call (valid for |v| < 2³¹).
+#[inline]
+pub fn fast_floor(v: f64) -> i32 {
+    let i = v as i32;
+    if (i as f64) > v {
+        i - 1
+    } else {
+        i
+    }
+}
+
+const EMPTY: Cell = Cell { hits: 0, visits: 0, mx: 0.0, my: 0.0 };
 
 /// A growing tiled grid with copy-on-write tiles.
 #[derive(Debug, Clone)]
 pub struct Grid {
     delta: f64,
+    inv_delta: f64,
     /// Tile coordinates of `tiles[0]`.
     tx0: i32,
     ty0: i32,
@@ -60,7 +98,7 @@ pub struct Grid {
 impl Grid {
     /// An empty grid of cell size `delta` metres.
     pub fn new(delta: f64) -> Grid {
-        Grid { delta, tx0: 0, ty0: 0, tw: 0, th: 0, tiles: Vec::new() }
+        Grid { delta, inv_delta: 1.0 / delta, tx0: 0, ty0: 0, tw: 0, th: 0, tiles: Vec::new() }
     }
 
     /// Cell size in metres.
@@ -71,7 +109,18 @@ impl Grid {
     /// The cell containing map point `(x, y)`.
     #[inline]
     pub fn to_cell(&self, x: f64, y: f64) -> (i32, i32) {
-        ((x / self.delta).floor() as i32, (y / self.delta).floor() as i32)
+        (fast_floor(x * self.inv_delta), fast_floor(y * self.inv_delta))
+    }
+
+    /// The tile holding cell `(ix, iy)`, if allocated; index it with [`tile_index`].
+    #[inline]
+    pub fn tile_of(&self, ix: i32, iy: i32) -> Option<&Tile> {
+        let tx = (ix >> TILE_SHIFT) - self.tx0;
+        let ty = (iy >> TILE_SHIFT) - self.ty0;
+        if tx < 0 || ty < 0 || tx >= self.tw || ty >= self.th {
+            return None;
+        }
+        self.tiles[(ty * self.tw + tx) as usize].as_deref()
     }
 
     /// Centre of cell `(ix, iy)` in metres.
@@ -83,21 +132,14 @@ impl Grid {
     /// The cell at `(ix, iy)`, or `None` where nothing was ever seen.
     #[inline]
     pub fn cell(&self, ix: i32, iy: i32) -> Option<&Cell> {
-        let tx = (ix >> TILE_SHIFT) - self.tx0;
-        let ty = (iy >> TILE_SHIFT) - self.ty0;
-        if tx < 0 || ty < 0 || tx >= self.tw || ty >= self.th {
-            return None;
-        }
-        let tile = self.tiles[(ty * self.tw + tx) as usize].as_deref()?;
-        Some(&tile[((iy & TILE_MASK) * TILE + (ix & TILE_MASK)) as usize])
+        Some(&self.tile_of(ix, iy)?[tile_index(ix, iy)])
     }
 
     /// Mean hit position of an occupied cell, in metres.
     #[inline]
     pub fn mean(&self, ix: i32, iy: i32, c: &Cell) -> (f64, f64) {
         let (cx, cy) = self.centre(ix, iy);
-        let n = c.hits as f64;
-        (cx + c.sx as f64 / n, cy + c.sy as f64 / n)
+        (cx + c.mx as f64, cy + c.my as f64)
     }
 
     /// Cell bounds `(min_ix, min_iy, max_ix, max_iy)` (inclusive) of the allocated tiles, if any.
@@ -196,8 +238,9 @@ impl Grid {
                 let cell = self.cell_mut(e.0, e.1);
                 cell.visits += 1;
                 cell.hits += 1;
-                cell.sx += (ex - cx) as f32;
-                cell.sy += (ey - cy) as f32;
+                let n = cell.hits as f32;
+                cell.mx += ((ex - cx) as f32 - cell.mx) / n;
+                cell.my += ((ey - cy) as f32 - cell.my) / n;
             }
         }
     }

@@ -20,6 +20,7 @@ pub mod output;
 mod particle;
 mod proposal;
 pub mod resample;
+pub mod tape;
 mod trajectory;
 
 pub use beams::{Beams, Ray};

@@ -4,7 +4,7 @@
 //! wall); the pose is improved by hill climbing with steps halved `iterations` times.
 
 use crate::beams::Beams;
-use crate::grid::Grid;
+use crate::grid::{in_tile, tile_index, Cell, Grid, TILE};
 use crate::SlamConfig;
 use calib_geom::Pose2;
 
@@ -25,6 +25,52 @@ pub struct Matcher<'a> {
     mount: Pose2,
 }
 
+/// Squared distance from the endpoint `hit` (in cell `ih`) to the mean of the nearest wall cell
+/// within `k` cells whose neighbour at `off` (towards the laser) is not a wall; `cell(dx, dy)`
+/// reads the cell at `ih + (dx, dy)`.
+#[inline(always)]
+fn nearest_wall<'g>(
+    grid: &Grid,
+    ih: (i32, i32),
+    off: (i32, i32),
+    k: i32,
+    th: f64,
+    hit: (f64, f64),
+    point_to_line: bool,
+    cell: impl Fn(i32, i32) -> Option<&'g Cell>,
+) -> f64 {
+    // Nearest and second-nearest wall means.
+    let (mut d1, mut d2) = (f64::INFINITY, f64::INFINITY);
+    let (mut m1, mut m2) = ((0.0, 0.0), (0.0, 0.0));
+    for dy in -k..=k {
+        for dx in -k..=k {
+            let Some(c) = cell(dx, dy) else { continue };
+            if !c.is_wall(th) || cell(dx + off.0, dy + off.1).is_some_and(|fc| fc.is_not_free(th)) {
+                continue;
+            }
+            let m = grid.mean(ih.0 + dx, ih.1 + dy, c);
+            let d = (hit.0 - m.0).powi(2) + (hit.1 - m.1).powi(2);
+            if d < d1 {
+                (d2, m2) = (d1, m1);
+                (d1, m1) = (d, m);
+            } else if d < d2 {
+                (d2, m2) = (d, m);
+            }
+        }
+    }
+    if point_to_line && d2.is_finite() {
+        // Distance to the wall line through the two nearest means, when they are a cell apart.
+        let (ux, uy) = (m2.0 - m1.0, m2.1 - m1.1);
+        let len2 = ux * ux + uy * uy;
+        if len2 > 0.25 * grid.delta() * grid.delta() {
+            let (px, py) = (hit.0 - m1.0, hit.1 - m1.1);
+            let cross = ux * py - uy * px;
+            return d1.min(cross * cross / len2);
+        }
+    }
+    d1
+}
+
 impl<'a> Matcher<'a> {
     /// A matcher for a laser at `mount` on the robot.
     pub fn new(cfg: &'a SlamConfig, mount: Pose2) -> Self {
@@ -38,27 +84,27 @@ impl<'a> Matcher<'a> {
         let (s, c) = lp.theta.sin_cos();
         let k = self.cfg.kernel_size;
         let th = self.cfg.occ_threshold;
+        let ptl = self.cfg.point_to_line;
         for (h, fr) in beams.hits.iter().zip(&beams.frees) {
             let (hx, hy) = (lp.x + c * h[0] - s * h[1], lp.y + s * h[0] + c * h[1]);
             let (fx, fy) = (lp.x + c * fr[0] - s * fr[1], lp.y + s * fr[0] + c * fr[1]);
             let ih = grid.to_cell(hx, hy);
             let iff = grid.to_cell(fx, fy);
-            let (ox, oy) = (iff.0 - ih.0, iff.1 - ih.1);
-            let mut best = f64::INFINITY;
-            for dy in -k..=k {
-                for dx in -k..=k {
-                    let (px, py) = (ih.0 + dx, ih.1 + dy);
-                    let Some(cell) = grid.cell(px, py) else { continue };
-                    if cell.occupancy() <= th {
-                        continue;
+            let off = (iff.0 - ih.0, iff.1 - ih.1);
+            let (lx, ly) = in_tile(ih.0, ih.1);
+            let margin = k + 1;
+            let best = if lx >= margin && ly >= margin && lx < TILE - margin && ly < TILE - margin {
+                // The whole window and its free-side cells lie in one tile: index it directly.
+                match grid.tile_of(ih.0, ih.1) {
+                    Some(tile) => {
+                        let base = tile_index(ih.0, ih.1) as i32;
+                        nearest_wall(grid, ih, off, k, th, (hx, hy), ptl, |dx, dy| Some(&tile[(base + dy * TILE + dx) as usize]))
                     }
-                    if grid.cell(px + ox, py + oy).is_some_and(|fc| fc.occupancy() >= th) {
-                        continue;
-                    }
-                    let (mx, my) = grid.mean(px, py, cell);
-                    best = best.min((hx - mx).powi(2) + (hy - my).powi(2));
+                    None => f64::INFINITY,
                 }
-            }
+            } else {
+                nearest_wall(grid, ih, off, k, th, (hx, hy), ptl, |dx, dy| grid.cell(ih.0 + dx, ih.1 + dy))
+            };
             f(best.is_finite().then_some(best));
         }
     }
@@ -100,23 +146,34 @@ impl<'a> Matcher<'a> {
         let (mut ldelta, mut adelta) = (self.cfg.lstep, self.cfg.astep);
         let mut best_score = f64::NEG_INFINITY;
         let mut refinements = 0;
+        // The move that undoes the last accepted one can't improve (moves are accepted only on
+        // strict improvement), so it is skipped until the steps change.
+        let mut undo: Option<usize> = None;
         loop {
             if best_score >= current_score {
                 refinements += 1;
                 ldelta *= 0.5;
                 adelta *= 0.5;
+                undo = None;
             }
             best_score = current_score;
-            let mut best_local = current;
-            for step in [(ldelta, 0.0, 0.0), (-ldelta, 0.0, 0.0), (0.0, ldelta, 0.0), (0.0, -ldelta, 0.0), (0.0, 0.0, adelta), (0.0, 0.0, -adelta)] {
+            let mut best_local = None;
+            let moves = [(ldelta, 0.0, 0.0), (-ldelta, 0.0, 0.0), (0.0, ldelta, 0.0), (0.0, -ldelta, 0.0), (0.0, 0.0, adelta), (0.0, 0.0, -adelta)];
+            for (m, step) in moves.iter().enumerate() {
+                if undo == Some(m) {
+                    continue;
+                }
                 let p = Pose2::new(current.x + step.0, current.y + step.1, current.theta + step.2);
                 let s = self.score(grid, &p, beams);
                 if s > current_score {
                     current_score = s;
-                    best_local = p;
+                    best_local = Some((m, p));
                 }
             }
-            current = best_local;
+            if let Some((m, p)) = best_local {
+                current = p;
+                undo = Some(m ^ 1);
+            }
             if !(current_score > best_score || refinements < self.cfg.iterations) {
                 break;
             }

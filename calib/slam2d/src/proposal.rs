@@ -1,5 +1,5 @@
 //! The improved proposal of Grisetti et al. (2007): around the scan-matched pose, evaluate
-//! likelihood × motion prior on a small set of poses, fit a Gaussian to it, draw the new pose
+//! likelihood × motion prior on a small star of poses (the match and steps along x, y, θ), fit a Gaussian to it, draw the new pose
 //! from that Gaussian and weight the particle by the set's total mass η.
 
 use crate::beams::Beams;
@@ -41,19 +41,23 @@ pub fn draw(cfg: &SlamConfig, matcher: &Matcher, motion: &MotionModel, step: &St
         let l = matcher.fit(step.grid, &matched, step.beams).log_likelihood;
         return Draw { pose: matched, log_weight: l };
     }
-    let mut offsets = Vec::with_capacity(((2 * h + 1) as usize).pow(3));
-    let mut logs = Vec::with_capacity(offsets.capacity());
-    for i in -h..=h {
-        for j in -h..=h {
-            for k in -h..=h {
-                let o = Vector3::new(i as f64 * cfg.proposal_lstep, j as f64 * cfg.proposal_lstep, k as f64 * cfg.proposal_astep);
-                let x = Pose2::new(matched.x + o.x, matched.y + o.y, matched.theta + o.z);
-                let l = matcher.fit(step.grid, &x, step.beams).log_likelihood + motion.log_density(&step.prev, &step.odom, &x);
-                offsets.push(o);
-                logs.push(l);
-            }
+    // A star of samples: the match and `h` steps either side of it along each axis.
+    let mut offsets = vec![Vector3::zeros()];
+    for axis in 0..3 {
+        let step = if axis == 2 { cfg.proposal_astep } else { cfg.proposal_lstep };
+        for i in (-h..=h).filter(|&i| i != 0) {
+            let mut o = Vector3::zeros();
+            o[axis] = i as f64 * step;
+            offsets.push(o);
         }
     }
+    let logs: Vec<f64> = offsets
+        .iter()
+        .map(|o| {
+            let x = Pose2::new(matched.x + o.x, matched.y + o.y, matched.theta + o.z);
+            matcher.fit(step.grid, &x, step.beams).log_likelihood + motion.log_density(&step.prev, &step.odom, &x)
+        })
+        .collect();
     let max = logs.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     let w: Vec<f64> = logs.iter().map(|l| (l - max).exp()).collect();
     let sum: f64 = w.iter().sum();

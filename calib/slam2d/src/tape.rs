@@ -1,0 +1,132 @@
+//! Reads a drive tape into a [`SlamInput`]: `/scan`, `/odom` interpolated to each scan's stamp,
+//! and the laser mount from `/tf_static` (refused when not level).
+
+use crate::{Scan, SlamConfig, SlamError, SlamInput};
+use calib_geom::{Pose2, Pose3};
+use calib_tape::msg::{LaserScan, Odometry, PoseStamped, TFMessage};
+use calib_tape::{topics, Tape};
+use serde::Serialize;
+use std::path::Path;
+
+/// What reading the tape found besides the scans.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct TapeReport {
+    /// `/scan` messages on the tape.
+    pub scans: usize,
+    /// `/odom` messages on the tape.
+    pub odom: usize,
+    /// Scans dropped because no odometry brackets their stamp.
+    pub outside_odometry: usize,
+    /// Odometry messages dropped for a repeated or backwards stamp or a non-finite pose.
+    pub bad_odometry: usize,
+    /// The laser frame and its mount on `base_link`.
+    pub laser_frame: String,
+}
+
+fn tape_err(path: &Path, e: impl std::fmt::Display) -> SlamError {
+    SlamError::Tape { path: path.display().to_string(), msg: e.to_string() }
+}
+
+/// Reads `path`: every `/scan` with the odometry pose interpolated at its stamp, and the
+/// `base_link → laser` mount (chained through `/tf_static`), which must be level within
+/// `cfg.max_laser_tilt`.
+pub fn read_tape(path: &Path, cfg: &SlamConfig) -> Result<(SlamInput, TapeReport), SlamError> {
+    let tape = Tape::open(path).map_err(|e| tape_err(path, e))?;
+    let scans: Vec<(u64, LaserScan)> = tape.read(topics::SCAN).map_err(|e| tape_err(path, e))?;
+    let odom: Vec<(u64, Odometry)> = tape.read(topics::ODOM).map_err(|e| tape_err(path, e))?;
+    let tf: Vec<(u64, TFMessage)> = tape.read(topics::TF_STATIC).map_err(|e| tape_err(path, e))?;
+    if scans.is_empty() {
+        return Err(tape_err(path, format!("no {} messages", topics::SCAN)));
+    }
+    if odom.is_empty() {
+        return Err(tape_err(path, format!("no {} messages", topics::ODOM)));
+    }
+    let laser_frame = scans[0].1.header.frame_id.clone();
+    let mount3 = mount_of(&tf, &laser_frame).ok_or_else(|| {
+        tape_err(path, format!("{} has no transform {} → {laser_frame}", topics::TF_STATIC, topics::frame::BASE_LINK))
+    })?;
+    check_level(&mount3, &laser_frame, cfg.max_laser_tilt)?;
+    let mut report = TapeReport { scans: scans.len(), odom: odom.len(), laser_frame, ..Default::default() };
+    let track = odometry_track(&odom, &mut report);
+    let mut out = Vec::with_capacity(scans.len());
+    for (_, s) in &scans {
+        let t = s.header.stamp.to_secs_f64();
+        let Some(pose) = interpolate(&track, t) else {
+            report.outside_odometry += 1;
+            continue;
+        };
+        out.push(Scan {
+            stamp: t,
+            ranges: s.ranges.clone(),
+            angle_min: s.angle_min as f64,
+            angle_increment: s.angle_increment as f64,
+            range_min: s.range_min as f64,
+            range_max: s.range_max as f64,
+            odom: pose,
+        });
+    }
+    Ok((SlamInput { scans: out, laser_mount: Pose2::from_iso3(&mount3) }, report))
+}
+
+/// The reference poses of `base_link` on `/ground_truth/base_pose` as `(stamp, pose)`, if any.
+pub fn read_ground_truth(path: &Path) -> Result<Vec<(f64, Pose2)>, SlamError> {
+    let tape = Tape::open(path).map_err(|e| tape_err(path, e))?;
+    let gt: Vec<(u64, PoseStamped)> = tape.read(topics::GT_BASE_POSE).map_err(|e| tape_err(path, e))?;
+    Ok(gt.into_iter().map(|(_, p)| (p.header.stamp.to_secs_f64(), Pose2::from_iso3(&p.pose.to_iso()))).collect())
+}
+
+/// The pose of `frame` in `base_link`, following parents through the static transforms.
+fn mount_of(tf: &[(u64, TFMessage)], frame: &str) -> Option<Pose3> {
+    let find = |child: &str| tf.iter().rev().find_map(|(_, m)| m.find(child).cloned());
+    let mut pose = Pose3::identity();
+    let mut child = frame.to_string();
+    for _ in 0..16 {
+        if child == topics::frame::BASE_LINK {
+            return Some(pose);
+        }
+        let t = find(&child)?;
+        pose = t.transform.to_iso() * pose;
+        child = t.header.frame_id.clone();
+    }
+    None
+}
+
+/// Refuses a mount whose z axis is tilted from `base_link`'s by more than `limit` radians.
+fn check_level(mount: &Pose3, frame: &str, limit: f64) -> Result<(), SlamError> {
+    let z = mount.rotation * nalgebra::Vector3::z();
+    let tilt = z.z.clamp(-1.0, 1.0).acos();
+    if tilt > limit {
+        let [roll, pitch, _] = calib_geom::rpy_of(mount);
+        return Err(SlamError::TiltedLaser { frame: frame.to_string(), roll, pitch, limit });
+    }
+    Ok(())
+}
+
+/// Odometry as `(stamp, pose)` with strictly increasing stamps and finite poses.
+fn odometry_track(odom: &[(u64, Odometry)], report: &mut TapeReport) -> Vec<(f64, Pose2)> {
+    let mut all: Vec<(f64, Pose2)> = odom.iter().map(|(_, o)| (o.header.stamp.to_secs_f64(), o.pose2())).collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut track: Vec<(f64, Pose2)> = Vec::with_capacity(all.len());
+    for (t, p) in all {
+        let finite = t.is_finite() && p.x.is_finite() && p.y.is_finite() && p.theta.is_finite();
+        if !finite || track.last().is_some_and(|l| l.0 >= t) {
+            report.bad_odometry += 1;
+            continue;
+        }
+        track.push((t, p));
+    }
+    track
+}
+
+/// Odometry at `t` between the neighbouring messages; `None` outside the track.
+fn interpolate(track: &[(f64, Pose2)], t: f64) -> Option<Pose2> {
+    let i = track.partition_point(|o| o.0 < t);
+    if i < track.len() && track[i].0 == t {
+        return Some(track[i].1);
+    }
+    if i == 0 || i == track.len() {
+        return None;
+    }
+    let (a, b) = (track[i - 1], track[i]);
+    Some(a.1.interpolate(&b.1, (t - a.0) / (b.0 - a.0)))
+}
