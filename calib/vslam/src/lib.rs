@@ -19,10 +19,11 @@ pub mod output;
 pub mod pnp;
 pub mod pose_opt;
 pub mod relative;
+pub mod sequence;
 pub mod slam;
 pub mod tracking;
 
 pub use error::{Result, VslamError};
 pub use frame::{Frame, FrameConfig, Intrinsics, RgbdFrame};
 pub use orb::OrbConfig;
-pub use slam::{FrameRecord, Slam, SlamConfig, TrackState};
+pub use slam::{FrameRecord, FrameTiming, Slam, SlamConfig, TrackState};

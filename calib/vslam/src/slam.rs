@@ -71,6 +71,18 @@ pub struct Slam {
     last_kf_frame: usize,
     last_reloc_frame: Option<usize>,
     loops: Vec<LoopRecord>,
+    timings: Vec<FrameTiming>,
+}
+
+/// Wall-clock time spent on one frame, milliseconds (for benchmarks; not part of any output).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FrameTiming {
+    /// ORB extraction and depth lookup.
+    pub extract_ms: f64,
+    /// Tracking: prediction or relocalization, local map, pose optimization.
+    pub track_ms: f64,
+    /// Keyframe insertion and local mapping (0 when no keyframe was made).
+    pub map_ms: f64,
 }
 
 impl Slam {
@@ -87,13 +99,16 @@ impl Slam {
             last_kf_frame: 0,
             last_reloc_frame: None,
             loops: Vec::new(),
+            timings: Vec::new(),
         }
     }
 
     /// Tracks one frame and, when it makes a keyframe, maps with it.
     pub fn track(&mut self, input: &RgbdFrame) -> Result<&FrameRecord> {
         let index = self.records.len();
+        let clock = std::time::Instant::now();
         let frame = Frame::new(input, index, &self.cfg.frame)?;
+        let extract_ms = clock.elapsed().as_secs_f64() * 1e3;
         let mut cur = Current::new(frame, Pose3::identity());
         let (state, inliers, mut keyframe) = if self.map.is_empty() {
             self.initialize(&mut cur)
@@ -102,6 +117,7 @@ impl Slam {
             (state, inliers, None)
         };
         let tracked = matches!(state, TrackState::Ok | TrackState::Relocalized);
+        let track_ms = clock.elapsed().as_secs_f64() * 1e3 - extract_ms;
         if keyframe.is_none() && tracked && self.need_keyframe(&cur, inliers, index) {
             let kf = self
                 .map
@@ -110,6 +126,12 @@ impl Slam {
             (self.ref_kf, self.last_kf_frame, keyframe) = (kf, index, Some(kf));
             cur.t_cw = self.map.kfs[kf].t_cw;
         }
+        let map_ms = clock.elapsed().as_secs_f64() * 1e3 - extract_ms - track_ms;
+        self.timings.push(FrameTiming {
+            extract_ms,
+            track_ms,
+            map_ms,
+        });
         let (features, with_depth) = (cur.frame.len(), cur.frame.n_with_depth());
         self.remember(cur, state, tracked);
         let rec = FrameRecord {
@@ -163,7 +185,10 @@ impl Slam {
         } else {
             cfg.local_radius
         };
-        let inliers = tracking::track_local_map(cur, &mut self.map, cfg, radius);
+        let (inliers, reference) = tracking::track_local_map(cur, &mut self.map, cfg, radius);
+        if let Some(kf) = reference {
+            self.ref_kf = kf;
+        }
         let need = if relocalized || self.recently_relocalized(cur.frame.index) {
             cfg.min_reloc_inliers
         } else {
@@ -297,6 +322,11 @@ impl Slam {
             .filter(|k| !k.bad)
             .map(|k| (k.frame.index, k.frame.stamp, k.t_wc()))
             .collect()
+    }
+
+    /// Time spent on each frame so far.
+    pub fn timings(&self) -> &[FrameTiming] {
+        &self.timings
     }
 
     /// Loop closures so far.

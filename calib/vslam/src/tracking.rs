@@ -337,15 +337,16 @@ fn search_keyframe_points(cur: &mut Current, kf: KfId, map: &Map, radius: f64) {
 
 /// Tracks the local map: projects the points of the keyframes around the current matches,
 /// matches them, re-optimizes and updates the points' visibility counters. Returns the number
-/// of map-point inliers.
+/// of map-point inliers and the keyframe sharing most points with the frame (the new reference).
 pub fn track_local_map(
     cur: &mut Current,
     map: &mut Map,
     cfg: &TrackingConfig,
     radius: f64,
-) -> usize {
+) -> (usize, Option<KfId>) {
     let seen = cur.matched_points();
     let local = map.local_keyframes(&seen, cfg.max_local_kfs);
+    let reference = local.first().copied();
     let mut is_matched = vec![false; map.points.len()];
     seen.iter().for_each(|&p| is_matched[p] = true);
     let mut considered = is_matched.clone();
@@ -373,5 +374,5 @@ pub fn track_local_map(
     for p in cur.points.iter().flatten() {
         map.points[*p].found += 1;
     }
-    n
+    (n, reference)
 }

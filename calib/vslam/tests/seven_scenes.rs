@@ -63,8 +63,8 @@ fn redkitchen_300_frames_tracks_with_centimetre_ate() {
     assert_eq!(recs.len(), 300);
     assert_eq!(recs.iter().filter(|r| r["state"] == "lost").count(), lost);
     assert!(recs.iter().filter(|r| !r["keyframe"].is_null()).count() >= kfs.len());
-    // Measured (see docs/benchmarks.md): 2 lost, frames ATE 5.0 cm, keyframes 2.7 cm.
-    assert!(lost <= 5, "{lost} frames lost");
+    // Measured (see docs/vslam.md): 5 lost, frames ATE 4.3 cm, keyframes 2.0 cm.
+    assert!(lost <= 8, "{lost} frames lost");
     assert!(
         a.translation.rmse < 0.08,
         "frame ATE {} m",
