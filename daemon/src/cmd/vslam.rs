@@ -36,7 +36,8 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut cfg = match &args.config {
         Some(p) => {
-            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
             SlamConfig::from_toml(&text, &p.display().to_string())?
         }
         None => SlamConfig::default(),
@@ -49,7 +50,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let seq = SevenScenes::open(&args.frames)?;
     let t = std::time::Instant::now();
-    let sub = Subsample { every: args.every, max_frames: args.max_frames };
+    let sub = Subsample {
+        every: args.every,
+        max_frames: args.max_frames,
+    };
     let slam = run_sequence((0..seq.len).map(|i| seq.frame(i)), cfg, sub)?;
     write_outputs(&slam, &args.out)?;
     let count = |s: TrackState| slam.records().iter().filter(|r| r.state == s).count();
@@ -64,6 +68,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         slam.map().good_keyframes().count(),
         slam.map().n_good_points()
     );
-    println!("wrote {}/keyframes.tum, frames.tum, tracking.json", args.out.display());
+    println!(
+        "wrote {}/keyframes.tum, frames.tum, tracking.json",
+        args.out.display()
+    );
     Ok(())
 }
