@@ -21,6 +21,12 @@ enum Command {
     Import(cmd::import::Args),
     /// Poses on a tape (ground truth, odometry) as a TUM trajectory.
     Export(cmd::export::Args),
+    /// Simulate a calibration drive to a tape, with the truth alongside.
+    Simulate(cmd::simulate::Args),
+    /// Robot trajectory and map from the laser and odometry of a tape (GMapping-style SLAM).
+    Slam2d(cmd::slam2d::Args),
+    /// Camera trajectory from color and depth (ORB-SLAM2-style RGB-D SLAM).
+    Vslam(cmd::vslam::Args),
     /// Trajectory metrics: ATE, RPE, the thesis's mean distance, reference points.
     Eval(cmd::eval::Args),
     /// Warp a depth image into the color camera (check a calibration by eye).
@@ -34,6 +40,9 @@ fn main() -> anyhow::Result<()> {
         Command::Info(a) => cmd::info::run(a),
         Command::Import(a) => cmd::import::run(a),
         Command::Export(a) => cmd::export::run(a),
+        Command::Simulate(a) => cmd::simulate::run(a),
+        Command::Slam2d(a) => cmd::slam2d::run(a),
+        Command::Vslam(a) => cmd::vslam::run(a),
         Command::Eval(a) => cmd::eval::run(a),
         Command::Register(a) => cmd::register::run(a),
         Command::Align(a) => cmd::align::run(a),

@@ -26,9 +26,11 @@ pub fn decode<M: RosMessage>(bytes: &[u8]) -> Result<M, String> {
     let r = match [head[0], head[1]] {
         [0x00, 0x01] => cdr_encoding::from_bytes::<M, LittleEndian>(body),
         [0x00, 0x00] => cdr_encoding::from_bytes::<M, BigEndian>(body),
-        _ => return Err(format!(
+        _ => {
+            return Err(format!(
             "unsupported CDR encapsulation {head:02x?} (expected {CDR_LE:02x?} or {CDR_BE:02x?})"
-        )),
+        ))
+        }
     };
     r.map(|(m, _)| m).map_err(|e| e.to_string())
 }

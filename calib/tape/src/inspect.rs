@@ -39,7 +39,7 @@ pub struct TopicReport {
     pub gap_count: usize,
     /// The first gaps.
     pub gaps: Vec<Gap>,
-    /// Number of stamps that did not increase.
+    /// Number of stamps earlier than the one before them.
     pub out_of_order: usize,
     /// Frame ids seen.
     pub frame_ids: Vec<String>,
@@ -89,11 +89,12 @@ impl crate::RosMessage for Headed {
     const TYPE: &'static str = "any/msg/Headed";
 }
 
+/// Whether the first field of a message definition (constants and comments skipped) is a header.
 fn has_header(schema: &str) -> bool {
     let first = schema
         .lines()
         .map(str::trim)
-        .find(|l| !l.is_empty() && !l.starts_with('#'));
+        .find(|l| !l.is_empty() && !l.starts_with('#') && !l.contains('='));
     first.is_some_and(|l| {
         l.split_whitespace()
             .next()
@@ -170,7 +171,7 @@ pub fn inspect(tape: &Tape) -> Result<TapeReport, TapeError> {
 }
 
 fn topic_report(topic: String, type_name: String, a: Acc) -> TopicReport {
-    let out_of_order = a.stamps.windows(2).filter(|w| w[1] <= w[0]).count();
+    let out_of_order = a.stamps.windows(2).filter(|w| w[1] < w[0]).count();
     // Rates and gaps from the sorted stamps: several publishers may interleave on one topic.
     let mut s = a.stamps;
     s.sort_by(f64::total_cmp);
@@ -215,5 +216,23 @@ fn topic_report(topic: String, type_name: String, a: Acc) -> TopicReport {
         out_of_order,
         frame_ids: a.frames.into_iter().collect(),
         header_stamps: a.header_stamps,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::has_header;
+
+    #[test]
+    fn header_found_after_constants_and_comments() {
+        assert!(has_header(&crate::msg::schema_text(
+            "calibd_msgs/msg/DriveEvent"
+        )));
+        assert!(has_header(&crate::msg::schema_text(
+            "sensor_msgs/msg/Image"
+        )));
+        assert!(!has_header(&crate::msg::schema_text(
+            "tf2_msgs/msg/TFMessage"
+        )));
     }
 }

@@ -6,3 +6,6 @@ pub mod export;
 pub mod import;
 pub mod info;
 pub mod register;
+pub mod simulate;
+pub mod slam2d;
+pub mod vslam;

@@ -36,18 +36,39 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let scenario = match (&args.scenario_file, &args.scenario) {
         (Some(p), _) => Scenario::load(p)?,
         (None, Some(name)) => Scenario::builtin(name)?,
-        (None, None) => bail!("give a scenario file or --scenario NAME (built-ins: {})", BUILTIN_NAMES.join(", ")),
+        (None, None) => bail!(
+            "give a scenario file or --scenario NAME (built-ins: {})",
+            BUILTIN_NAMES.join(", ")
+        ),
     };
-    let opts = SimOptions { seed: args.seed, duration: args.duration, color_scale: args.color_scale, ..SimOptions::default() };
-    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(1000) };
-    bar.set_style(ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {elapsed_precise} eta {eta}").context("progress style")?);
+    let opts = SimOptions {
+        seed: args.seed,
+        duration: args.duration,
+        color_scale: args.color_scale,
+        ..SimOptions::default()
+    };
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(1000)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {elapsed_precise} eta {eta}")
+            .context("progress style")?,
+    );
     bar.set_message(format!("simulating {}", scenario.name));
     let summary = simulate(&scenario, &opts, &args.output, &mut |p| {
         bar.set_position((1000.0 * p.done / p.total.max(1e-9)) as u64);
     })
     .with_context(|| format!("simulating {} to {}", scenario.name, args.output.display()))?;
     bar.finish_and_clear();
-    println!("{}: {:.1} s drive, {:.1} MB, seed {}", args.output.display(), summary.duration, summary.bytes as f64 / 1e6, args.seed);
+    println!(
+        "{}: {:.1} s drive, {:.1} MB, seed {}",
+        args.output.display(),
+        summary.duration,
+        summary.bytes as f64 / 1e6,
+        args.seed
+    );
     for (topic, n) in &summary.messages {
         println!("  {topic:<40} {n:>7}");
     }

@@ -27,7 +27,8 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut cfg = match &args.config {
         Some(p) => {
-            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
             SlamConfig::from_toml(&text, &p.display().to_string())?
         }
         None => SlamConfig::default(),
@@ -57,6 +58,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         d.input.duplicate_stamps, d.input.out_of_order, d.input.malformed, d.input.invalid_ranges, d.input.total_ranges,
         d.input.gaps.len()
     );
-    println!("wrote {}/trajectory.tum, map.pgm, map.yaml, diagnostics.json", args.out.display());
+    println!(
+        "wrote {}/trajectory.tum, map.pgm, map.yaml, diagnostics.json",
+        args.out.display()
+    );
     Ok(())
 }
