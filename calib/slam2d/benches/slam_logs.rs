@@ -31,8 +31,27 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static ALLOC: Counting = Counting;
 
+/// CPU seconds (user + system) this process has used, from /proc/self/stat (0 where unavailable).
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let after = stat.rsplit_once(')').map_or("", |s| s.1);
+    let f: Vec<f64> = after
+        .split_whitespace()
+        .filter_map(|x| x.parse().ok())
+        .collect();
+    // fields after the command: state(skipped, not numeric) ppid ... utime is the 14th field overall
+    if f.len() > 12 {
+        (f[10] + f[11]) / 100.0
+    } else {
+        0.0
+    }
+}
+
 fn list(var: &str, default: &[usize]) -> Vec<usize> {
-    std::env::var(var).ok().map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect()).unwrap_or(default.to_vec())
+    std::env::var(var)
+        .ok()
+        .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect())
+        .unwrap_or(default.to_vec())
 }
 
 fn load(name: &str) -> Option<SlamInput> {
@@ -58,28 +77,54 @@ fn load(name: &str) -> Option<SlamInput> {
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
-    let logs = ["mit-csail", "intel-corrected", "csail-corrected", "breezyslam"];
-    println!("| log | particles | threads | scans | updates | wall s | scans/s | ms/update | peak heap MB |");
-    println!("|---|---|---|---|---|---|---|---|---|");
-    for log in logs.iter().filter(|l| args.is_empty() || args.iter().any(|a| l.starts_with(a.as_str()))) {
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    let logs = [
+        "mit-csail",
+        "intel-corrected",
+        "csail-corrected",
+        "breezyslam",
+    ];
+    println!("| log | particles | threads | scans | updates | wall s | CPU s | scans/s | ms/update (wall) | CPU ms/update | peak heap MB |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    for log in logs
+        .iter()
+        .filter(|l| args.is_empty() || args.iter().any(|a| l.starts_with(a.as_str())))
+    {
         let Some(input) = load(log) else { continue };
         for &particles in &list("SLAM_BENCH_PARTICLES", &[30, 100]) {
             for &threads in &list("SLAM_BENCH_THREADS", &[1, 2]) {
-                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .expect("pool");
                 let input = input.clone();
                 let scans = input.scans.len();
                 let base = LIVE.load(Ordering::Relaxed);
                 PEAK.store(base, Ordering::Relaxed);
-                let t = Instant::now();
-                let res = pool.install(|| Slam::run(SlamConfig { particles, ..SlamConfig::default() }, input)).expect("slam");
+                let (t, cpu0) = (Instant::now(), cpu_seconds());
+                let res = pool
+                    .install(|| {
+                        Slam::run(
+                            SlamConfig {
+                                particles,
+                                ..SlamConfig::default()
+                            },
+                            input,
+                        )
+                    })
+                    .expect("slam");
                 let wall = t.elapsed().as_secs_f64();
+                let cpu = cpu_seconds() - cpu0;
                 let peak = (PEAK.load(Ordering::Relaxed) - base) as f64 / 1e6;
                 let updates = res.diagnostics.updates.len();
                 println!(
-                    "| {log} | {particles} | {threads} | {scans} | {updates} | {wall:.1} | {:.1} | {:.1} | {peak:.0} |",
+                    "| {log} | {particles} | {threads} | {scans} | {updates} | {wall:.1} | {cpu:.1} | {:.1} | {:.1} | {:.1} | {peak:.0} |",
                     scans as f64 / wall,
-                    1e3 * wall / updates as f64
+                    1e3 * wall / updates as f64,
+                    1e3 * cpu / updates as f64
                 );
             }
         }

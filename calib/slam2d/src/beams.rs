@@ -39,9 +39,13 @@ impl Beams {
             let a = scan.angle_min + i as f64 * scan.angle_increment;
             let dir = [a.cos(), a.sin()];
             let hit = r < urange;
-            b.all.push(Ray { dir, range: r.min(urange), hit });
+            b.all.push(Ray {
+                dir,
+                range: r.min(urange),
+                hit,
+            });
             if hit {
-                if hit_index % (cfg.lskip + 1) == 0 {
+                if hit_index.is_multiple_of(cfg.lskip + 1) {
                     b.hits.push([dir[0] * r, dir[1] * r]);
                     let f = r - cfg.delta;
                     b.frees.push([dir[0] * f, dir[1] * f]);

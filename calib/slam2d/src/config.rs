@@ -103,16 +103,29 @@ impl Default for SlamConfig {
 impl SlamConfig {
     /// Parses a TOML table of the fields above; `name` names the source in errors.
     pub fn from_toml(text: &str, name: &str) -> Result<Self, crate::SlamError> {
-        toml::from_str(text).map_err(|e| crate::SlamError::Config { name: name.to_string(), msg: e.to_string() })
+        toml::from_str(text).map_err(|e| crate::SlamError::Config {
+            name: name.to_string(),
+            msg: e.to_string(),
+        })
     }
 
     /// Checks the values make sense (positive sizes, at least one particle).
     pub fn validate(&self) -> Result<(), crate::SlamError> {
-        let bad = |field: &str, why: &str| Err(crate::SlamError::Config { name: field.to_string(), msg: why.to_string() });
+        let bad = |field: &str, why: &str| {
+            Err(crate::SlamError::Config {
+                name: field.to_string(),
+                msg: why.to_string(),
+            })
+        };
         if self.particles == 0 {
             return bad("particles", "must be at least 1");
         }
-        for (f, v) in [("delta", self.delta), ("sigma", self.sigma), ("lsigma", self.lsigma), ("ogain", self.ogain)] {
+        for (f, v) in [
+            ("delta", self.delta),
+            ("sigma", self.sigma),
+            ("lsigma", self.lsigma),
+            ("ogain", self.ogain),
+        ] {
             if !(v > 0.0 && v.is_finite()) {
                 return bad(f, "must be positive");
             }
@@ -120,7 +133,7 @@ impl SlamConfig {
         if self.kernel_size < 0 || self.proposal_half_width < 0 {
             return bad("kernel_size/proposal_half_width", "must not be negative");
         }
-        if !(self.max_urange > 0.0) {
+        if self.max_urange.is_nan() || self.max_urange <= 0.0 {
             return bad("max_urange", "must be positive");
         }
         Ok(())

@@ -24,7 +24,13 @@ pub struct Drift {
 
 impl Default for Drift {
     fn default() -> Self {
-        Self { scale: 0.02, heading_per_metre: 0.01, translation_noise: 0.01, rotation_noise: 0.005, seed: 1 }
+        Self {
+            scale: 0.02,
+            heading_per_metre: 0.01,
+            translation_noise: 0.01,
+            rotation_noise: 0.005,
+            seed: 1,
+        }
     }
 }
 
@@ -44,14 +50,18 @@ impl Drift {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let unit = Normal::new(0.0, 1.0).expect("unit normal");
         let mut out = Vec::with_capacity(poses.len());
-        let Some(&first) = poses.first() else { return out };
+        let Some(&first) = poses.first() else {
+            return out;
+        };
         let mut cur = first;
         out.push(cur);
         for w in poses.windows(2) {
             let s = w[0].between(&w[1]);
             let d = s.x.hypot(s.y);
             let k = (1.0 + self.scale) * (1.0 + self.translation_noise * unit.sample(&mut rng));
-            let dth = s.theta + self.heading_per_metre * d + self.rotation_noise * d.sqrt() * unit.sample(&mut rng);
+            let dth = s.theta
+                + self.heading_per_metre * d
+                + self.rotation_noise * d.sqrt() * unit.sample(&mut rng);
             cur = cur.compose(&Pose2::new(k * s.x, k * s.y, dth));
             out.push(cur);
         }

@@ -47,6 +47,9 @@ pub enum SlamError {
 impl SlamError {
     /// An I/O error on `path`.
     pub fn io(path: &std::path::Path, source: std::io::Error) -> Self {
-        SlamError::Io { path: path.display().to_string(), source }
+        SlamError::Io {
+            path: path.display().to_string(),
+            source,
+        }
     }
 }

@@ -43,7 +43,8 @@ pub struct SlamResult {
 
 /// A reproducible random stream per (seed, update, particle).
 fn stream(seed: u64, update: usize, particle: u64) -> ChaCha8Rng {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (update as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    let mut rng =
+        ChaCha8Rng::seed_from_u64(seed ^ (update as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
     rng.set_stream(particle);
     rng
 }
@@ -103,7 +104,9 @@ impl Slam {
     fn initialise(&mut self, scan: &Scan, index: usize) {
         let beams = Beams::new(scan, &self.cfg);
         let mut first = Particle::new(scan.odom, self.cfg.delta);
-        first.grid.integrate(&first.pose.compose(&self.mount), &beams);
+        first
+            .grid
+            .integrate(&first.pose.compose(&self.mount), &beams);
         first.push_node(index);
         self.particles = vec![first; self.cfg.particles];
         self.last_update_odom = Some(scan.odom);
@@ -126,12 +129,20 @@ impl Slam {
                 let mut rng = stream(seed, update, i as u64);
                 let predicted = motion.sample(&p.pose, &u, &mut rng);
                 let (matched, score) = matcher.optimize(&p.grid, predicted, &beams);
-                let step = Step { prev: p.pose, odom: u, grid: &p.grid, beams: &beams };
+                let step = Step {
+                    prev: p.pose,
+                    odom: u,
+                    grid: &p.grid,
+                    beams: &beams,
+                };
                 let draw = if score > cfg.minimum_score {
                     proposal::draw(cfg, &matcher, motion, &step, matched, &mut rng)
                 } else {
                     let l = matcher.fit(&p.grid, &predicted, &beams).log_likelihood;
-                    proposal::Draw { pose: predicted, log_weight: l }
+                    proposal::Draw {
+                        pose: predicted,
+                        log_weight: l,
+                    }
                 };
                 p.pose = draw.pose;
                 p.log_weight += draw.log_weight;
@@ -191,7 +202,11 @@ impl Slam {
 
     /// Memory held by the maps: distinct tiles over all particles, in bytes.
     pub fn map_bytes(&self) -> usize {
-        let tiles: std::collections::HashSet<usize> = self.particles.iter().flat_map(|p| p.grid.tile_ptrs()).collect();
+        let tiles: std::collections::HashSet<usize> = self
+            .particles
+            .iter()
+            .flat_map(|p| p.grid.tile_ptrs())
+            .collect();
         tiles.len() * crate::grid::Grid::TILE_BYTES
     }
 
@@ -205,9 +220,16 @@ impl Slam {
         let best = self.best_index();
         self.diag.map_bytes = self.map_bytes();
         let p = &self.particles[best];
-        let keys = p.path().into_iter().map(|(scan, pose)| (self.odom[scan].0, self.odom[scan].1, pose)).collect();
+        let keys = p
+            .path()
+            .into_iter()
+            .map(|(scan, pose)| (self.odom[scan].0, self.odom[scan].1, pose))
+            .collect();
         SlamResult {
-            trajectory: CorrectedTrajectory { keys, odom: std::mem::take(&mut self.odom) },
+            trajectory: CorrectedTrajectory {
+                keys,
+                odom: std::mem::take(&mut self.odom),
+            },
             grid: p.grid.clone(),
             diagnostics: std::mem::take(&mut self.diag),
         }

@@ -79,7 +79,12 @@ pub fn fast_floor(v: f64) -> i32 {
     }
 }
 
-const EMPTY: Cell = Cell { hits: 0, visits: 0, mx: 0.0, my: 0.0 };
+const EMPTY: Cell = Cell {
+    hits: 0,
+    visits: 0,
+    mx: 0.0,
+    my: 0.0,
+};
 
 /// A growing tiled grid with copy-on-write tiles.
 #[derive(Debug, Clone)]
@@ -98,7 +103,15 @@ pub struct Grid {
 impl Grid {
     /// An empty grid of cell size `delta` metres.
     pub fn new(delta: f64) -> Grid {
-        Grid { delta, inv_delta: 1.0 / delta, tx0: 0, ty0: 0, tw: 0, th: 0, tiles: Vec::new() }
+        Grid {
+            delta,
+            inv_delta: 1.0 / delta,
+            tx0: 0,
+            ty0: 0,
+            tw: 0,
+            th: 0,
+            tiles: Vec::new(),
+        }
     }
 
     /// Cell size in metres.
@@ -109,7 +122,10 @@ impl Grid {
     /// The cell containing map point `(x, y)`.
     #[inline]
     pub fn to_cell(&self, x: f64, y: f64) -> (i32, i32) {
-        (fast_floor(x * self.inv_delta), fast_floor(y * self.inv_delta))
+        (
+            fast_floor(x * self.inv_delta),
+            fast_floor(y * self.inv_delta),
+        )
     }
 
     /// The tile holding cell `(ix, iy)`, if allocated; index it with [`tile_index`].
@@ -126,7 +142,10 @@ impl Grid {
     /// Centre of cell `(ix, iy)` in metres.
     #[inline]
     pub fn centre(&self, ix: i32, iy: i32) -> (f64, f64) {
-        ((ix as f64 + 0.5) * self.delta, (iy as f64 + 0.5) * self.delta)
+        (
+            (ix as f64 + 0.5) * self.delta,
+            (iy as f64 + 0.5) * self.delta,
+        )
     }
 
     /// The cell at `(ix, iy)`, or `None` where nothing was ever seen.
@@ -170,8 +189,18 @@ impl Grid {
 
     /// Grows the tile table so that cells `[ix0, ix1] × [iy0, iy1]` fit.
     fn ensure(&mut self, ix0: i32, iy0: i32, ix1: i32, iy1: i32) {
-        let (a0, b0, a1, b1) = (ix0 >> TILE_SHIFT, iy0 >> TILE_SHIFT, ix1 >> TILE_SHIFT, iy1 >> TILE_SHIFT);
-        if self.tw > 0 && a0 >= self.tx0 && b0 >= self.ty0 && a1 < self.tx0 + self.tw && b1 < self.ty0 + self.th {
+        let (a0, b0, a1, b1) = (
+            ix0 >> TILE_SHIFT,
+            iy0 >> TILE_SHIFT,
+            ix1 >> TILE_SHIFT,
+            iy1 >> TILE_SHIFT,
+        );
+        if self.tw > 0
+            && a0 >= self.tx0
+            && b0 >= self.ty0
+            && a1 < self.tx0 + self.tw
+            && b1 < self.ty0 + self.th
+        {
             return;
         }
         // Grow with a margin of 8 tiles to avoid re-growing on every scan.
@@ -204,7 +233,8 @@ impl Grid {
         let tx = (ix >> TILE_SHIFT) - self.tx0;
         let ty = (iy >> TILE_SHIFT) - self.ty0;
         let slot = &mut self.tiles[(ty * self.tw + tx) as usize];
-        let tile = Arc::make_mut(slot.get_or_insert_with(|| Arc::new([EMPTY; (TILE * TILE) as usize])));
+        let tile =
+            Arc::make_mut(slot.get_or_insert_with(|| Arc::new([EMPTY; (TILE * TILE) as usize])));
         &mut tile[((iy & TILE_MASK) * TILE + (ix & TILE_MASK)) as usize]
     }
 
@@ -248,7 +278,10 @@ impl Grid {
     /// Bresenham line from `a` to `b`, excluding `b`: one visit per crossed cell.
     fn trace_free(&mut self, a: (i32, i32), b: (i32, i32)) {
         let (dx, dy) = ((b.0 - a.0).abs(), -(b.1 - a.1).abs());
-        let (sx, sy) = (if a.0 < b.0 { 1 } else { -1 }, if a.1 < b.1 { 1 } else { -1 });
+        let (sx, sy) = (
+            if a.0 < b.0 { 1 } else { -1 },
+            if a.1 < b.1 { 1 } else { -1 },
+        );
         let (mut x, mut y, mut err) = (a.0, a.1, dx + dy);
         while (x, y) != b {
             self.cell_mut(x, y).visits += 1;
@@ -273,7 +306,14 @@ mod tests {
     #[test]
     fn integrates_a_beam_and_shares_tiles_until_written() {
         let mut g = Grid::new(0.05);
-        let beams = Beams { all: vec![Ray { dir: [1.0, 0.0], range: 2.0, hit: true }], ..Default::default() };
+        let beams = Beams {
+            all: vec![Ray {
+                dir: [1.0, 0.0],
+                range: 2.0,
+                hit: true,
+            }],
+            ..Default::default()
+        };
         g.integrate(&Pose2::new(0.01, 0.01, 0.0), &beams);
         let (ix, iy) = g.to_cell(2.01, 0.01);
         let c = *g.cell(ix, iy).unwrap();
@@ -281,7 +321,9 @@ mod tests {
         let (mx, my) = g.mean(ix, iy, &c);
         assert!((mx - 2.01).abs() < 1e-6 && (my - 0.01).abs() < 1e-6);
         // 40 free cells from x = 0 to 1.95 on the way.
-        let free = (0..ix).filter(|&i| g.cell(i, iy).is_some_and(|c| c.visits == 1 && c.hits == 0)).count();
+        let free = (0..ix)
+            .filter(|&i| g.cell(i, iy).is_some_and(|c| c.visits == 1 && c.hits == 0))
+            .count();
         assert_eq!(free, 40);
         // A clone shares every tile; writing copies only the tile written.
         let mut h = g.clone();
@@ -298,7 +340,14 @@ mod tests {
     fn grows_in_every_direction() {
         let mut g = Grid::new(0.1);
         for (x, y) in [(0.0, 0.0), (-30.0, 5.0), (40.0, -20.0), (3.0, 60.0)] {
-            let beams = Beams { all: vec![Ray { dir: [1.0, 0.0], range: 1.0, hit: true }], ..Default::default() };
+            let beams = Beams {
+                all: vec![Ray {
+                    dir: [1.0, 0.0],
+                    range: 1.0,
+                    hit: true,
+                }],
+                ..Default::default()
+            };
             g.integrate(&Pose2::new(x, y, 0.0), &beams);
         }
         for (x, y) in [(1.0, 0.0), (-29.0, 5.0), (41.0, -20.0), (4.0, 60.0)] {

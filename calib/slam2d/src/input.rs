@@ -78,7 +78,10 @@ impl SlamInput {
     /// Drops malformed, repeated and backwards-stamped scans and reports them with the bad
     /// ranges and the time gaps; the kept scans strictly increase in stamp.
     pub fn sanitize(self) -> (SlamInput, InputReport) {
-        let mut report = InputReport { scans_in: self.scans.len(), ..Default::default() };
+        let mut report = InputReport {
+            scans_in: self.scans.len(),
+            ..Default::default()
+        };
         let mut kept: Vec<Scan> = Vec::with_capacity(self.scans.len());
         for s in self.scans {
             if !s.is_well_formed() {
@@ -90,14 +93,21 @@ impl SlamInput {
                 Some(p) if s.stamp < p.stamp => report.out_of_order += 1,
                 _ => {
                     report.total_ranges += s.ranges.len();
-                    report.invalid_ranges += s.ranges.iter().filter(|&&r| !s.is_valid_range(r)).count();
+                    report.invalid_ranges +=
+                        s.ranges.iter().filter(|&&r| !s.is_valid_range(r)).count();
                     kept.push(s);
                 }
             }
         }
         report.gaps = find_gaps(&kept);
         report.scans_kept = kept.len();
-        (SlamInput { scans: kept, laser_mount: self.laser_mount }, report)
+        (
+            SlamInput {
+                scans: kept,
+                laser_mount: self.laser_mount,
+            },
+            report,
+        )
     }
 }
 
@@ -108,5 +118,9 @@ fn find_gaps(scans: &[Scan]) -> Vec<(f64, f64)> {
     }
     periods.sort_by(f64::total_cmp);
     let limit = GAP_FACTOR * periods[periods.len() / 2];
-    scans.windows(2).filter(|w| w[1].stamp - w[0].stamp > limit).map(|w| (w[0].stamp, w[1].stamp)).collect()
+    scans
+        .windows(2)
+        .filter(|w| w[1].stamp - w[0].stamp > limit)
+        .map(|w| (w[0].stamp, w[1].stamp))
+        .collect()
 }

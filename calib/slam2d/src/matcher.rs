@@ -25,20 +25,34 @@ pub struct Matcher<'a> {
     mount: Pose2,
 }
 
+/// The search settings of [`nearest_wall`].
+#[derive(Clone, Copy)]
+struct Window {
+    /// Half-width in cells.
+    k: i32,
+    /// Wall threshold on hits/visits.
+    th: f64,
+    /// Distance to the line through the two nearest means instead of to the nearest.
+    point_to_line: bool,
+}
+
 /// Squared distance from the endpoint `hit` (in cell `ih`) to the mean of the nearest wall cell
-/// within `k` cells whose neighbour at `off` (towards the laser) is not a wall; `cell(dx, dy)`
+/// within `w.k` cells whose neighbour at `off` (towards the laser) is not a wall; `cell(dx, dy)`
 /// reads the cell at `ih + (dx, dy)`.
 #[inline(always)]
 fn nearest_wall<'g>(
     grid: &Grid,
+    w: Window,
     ih: (i32, i32),
     off: (i32, i32),
-    k: i32,
-    th: f64,
     hit: (f64, f64),
-    point_to_line: bool,
     cell: impl Fn(i32, i32) -> Option<&'g Cell>,
 ) -> f64 {
+    let Window {
+        k,
+        th,
+        point_to_line,
+    } = w;
     // Nearest and second-nearest wall means.
     let (mut d1, mut d2) = (f64::INFINITY, f64::INFINITY);
     let (mut m1, mut m2) = ((0.0, 0.0), (0.0, 0.0));
@@ -79,12 +93,21 @@ impl<'a> Matcher<'a> {
 
     /// Squared distance of each hit beam to its wall (`None` when it finds none), robot at `pose`.
     #[inline]
-    fn for_each_beam(&self, grid: &Grid, pose: &Pose2, beams: &Beams, mut f: impl FnMut(Option<f64>)) {
+    fn for_each_beam(
+        &self,
+        grid: &Grid,
+        pose: &Pose2,
+        beams: &Beams,
+        mut f: impl FnMut(Option<f64>),
+    ) {
         let lp = pose.compose(&self.mount);
         let (s, c) = lp.theta.sin_cos();
         let k = self.cfg.kernel_size;
-        let th = self.cfg.occ_threshold;
-        let ptl = self.cfg.point_to_line;
+        let window = Window {
+            k,
+            th: self.cfg.occ_threshold,
+            point_to_line: self.cfg.point_to_line,
+        };
         for (h, fr) in beams.hits.iter().zip(&beams.frees) {
             let (hx, hy) = (lp.x + c * h[0] - s * h[1], lp.y + s * h[0] + c * h[1]);
             let (fx, fy) = (lp.x + c * fr[0] - s * fr[1], lp.y + s * fr[0] + c * fr[1]);
@@ -98,12 +121,16 @@ impl<'a> Matcher<'a> {
                 match grid.tile_of(ih.0, ih.1) {
                     Some(tile) => {
                         let base = tile_index(ih.0, ih.1) as i32;
-                        nearest_wall(grid, ih, off, k, th, (hx, hy), ptl, |dx, dy| Some(&tile[(base + dy * TILE + dx) as usize]))
+                        nearest_wall(grid, window, ih, off, (hx, hy), |dx, dy| {
+                            Some(&tile[(base + dy * TILE + dx) as usize])
+                        })
                     }
                     None => f64::INFINITY,
                 }
             } else {
-                nearest_wall(grid, ih, off, k, th, (hx, hy), ptl, |dx, dy| grid.cell(ih.0 + dx, ih.1 + dy))
+                nearest_wall(grid, window, ih, off, (hx, hy), |dx, dy| {
+                    grid.cell(ih.0 + dx, ih.1 + dy)
+                })
             };
             f(best.is_finite().then_some(best));
         }
@@ -125,7 +152,11 @@ impl<'a> Matcher<'a> {
     pub fn fit(&self, grid: &Grid, pose: &Pose2, beams: &Beams) -> Fit {
         let (inv_s, inv_l) = (1.0 / self.cfg.sigma, 1.0 / self.cfg.lsigma);
         let no_hit = -0.5 * inv_l;
-        let mut fit = Fit { score: 0.0, log_likelihood: 0.0, matched: 0 };
+        let mut fit = Fit {
+            score: 0.0,
+            log_likelihood: 0.0,
+            matched: 0,
+        };
         self.for_each_beam(grid, pose, beams, |d2| match d2 {
             Some(d2) => {
                 fit.score += (-inv_s * d2).exp();
@@ -158,12 +189,23 @@ impl<'a> Matcher<'a> {
             }
             best_score = current_score;
             let mut best_local = None;
-            let moves = [(ldelta, 0.0, 0.0), (-ldelta, 0.0, 0.0), (0.0, ldelta, 0.0), (0.0, -ldelta, 0.0), (0.0, 0.0, adelta), (0.0, 0.0, -adelta)];
+            let moves = [
+                (ldelta, 0.0, 0.0),
+                (-ldelta, 0.0, 0.0),
+                (0.0, ldelta, 0.0),
+                (0.0, -ldelta, 0.0),
+                (0.0, 0.0, adelta),
+                (0.0, 0.0, -adelta),
+            ];
             for (m, step) in moves.iter().enumerate() {
                 if undo == Some(m) {
                     continue;
                 }
-                let p = Pose2::new(current.x + step.0, current.y + step.1, current.theta + step.2);
+                let p = Pose2::new(
+                    current.x + step.0,
+                    current.y + step.1,
+                    current.theta + step.2,
+                );
                 let s = self.score(grid, &p, beams);
                 if s > current_score {
                     current_score = s;

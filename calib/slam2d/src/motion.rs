@@ -26,7 +26,12 @@ pub struct MotionModel {
 impl MotionModel {
     /// The model with the config's gains.
     pub fn new(cfg: &SlamConfig) -> Self {
-        Self { srr: cfg.srr, srt: cfg.srt, str: cfg.str, stt: cfg.stt }
+        Self {
+            srr: cfg.srr,
+            srt: cfg.srt,
+            str: cfg.str,
+            stt: cfg.stt,
+        }
     }
 
     /// Standard deviations of the x, y and heading noise for the step `d` (GMapping's formulas,
@@ -55,9 +60,15 @@ impl MotionModel {
     /// Gaussian approximation with GMapping's conditioning variances.
     pub fn log_density(&self, pose: &Pose2, d: &Pose2, x: &Pose2) -> f64 {
         let local = pose.between(x);
-        let e = [local.x - d.x, local.y - d.y, normalize_angle(local.theta - d.theta)];
+        let e = [
+            local.x - d.x,
+            local.y - d.y,
+            normalize_angle(local.theta - d.theta),
+        ];
         let s = self.sigmas(d);
-        (0..3).map(|i| -0.5 * e[i] * e[i] / (s[i] * s[i] + CONDITIONING[i])).sum()
+        (0..3)
+            .map(|i| -0.5 * e[i] * e[i] / (s[i] * s[i] + CONDITIONING[i]))
+            .sum()
     }
 }
 
@@ -71,7 +82,9 @@ mod tests {
         let m = MotionModel::new(&SlamConfig::default());
         let d = Pose2::new(1.0, 0.0, 0.2);
         let s = m.sigmas(&d);
-        assert!((s[0] - (0.1 + 0.1 * 0.2)).abs() < 1e-12 && (s[2] - (0.2 * 0.2 + 0.2)).abs() < 1e-12);
+        assert!(
+            (s[0] - (0.1 + 0.1 * 0.2)).abs() < 1e-12 && (s[2] - (0.2 * 0.2 + 0.2)).abs() < 1e-12
+        );
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
         let start = Pose2::new(2.0, 3.0, 1.0);
         let n = 20000;

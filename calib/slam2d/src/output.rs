@@ -27,7 +27,13 @@ pub struct MapImage {
 /// Renders the seen part of `grid`.
 pub fn render(grid: &Grid) -> MapImage {
     let Some((x0, y0, x1, y1)) = grid.bounds() else {
-        return MapImage { width: 0, height: 0, pixels: vec![], origin: [0.0, 0.0], resolution: grid.delta() };
+        return MapImage {
+            width: 0,
+            height: 0,
+            pixels: vec![],
+            origin: [0.0, 0.0],
+            resolution: grid.delta(),
+        };
     };
     // Crop to the cells that were seen.
     let (mut a0, mut b0, mut a1, mut b1) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
@@ -39,25 +45,47 @@ pub fn render(grid: &Grid) -> MapImage {
         }
     }
     if a0 > a1 {
-        return MapImage { width: 0, height: 0, pixels: vec![], origin: [0.0, 0.0], resolution: grid.delta() };
+        return MapImage {
+            width: 0,
+            height: 0,
+            pixels: vec![],
+            origin: [0.0, 0.0],
+            resolution: grid.delta(),
+        };
     }
     let (w, h) = ((a1 - a0 + 1) as usize, (b1 - b0 + 1) as usize);
     let mut pixels = vec![205u8; w * h];
     for iy in b0..=b1 {
         for ix in a0..=a1 {
             let occ = grid.cell(ix, iy).map_or(-1.0, |c| c.occupancy());
-            let v = if occ < 0.0 { 205 } else if occ > OCC_THRESH { 0 } else { 254 };
+            let v = if occ < 0.0 {
+                205
+            } else if occ > OCC_THRESH {
+                0
+            } else {
+                254
+            };
             pixels[(b1 - iy) as usize * w + (ix - a0) as usize] = v;
         }
     }
     let d = grid.delta();
-    MapImage { width: w, height: h, pixels, origin: [a0 as f64 * d, b0 as f64 * d], resolution: d }
+    MapImage {
+        width: w,
+        height: h,
+        pixels,
+        origin: [a0 as f64 * d, b0 as f64 * d],
+        resolution: d,
+    }
 }
 
 impl MapImage {
     /// Binary PGM (P5) bytes.
     pub fn pgm(&self) -> Vec<u8> {
-        let mut out = format!("P5\n# calib-slam2d occupancy map\n{} {}\n255\n", self.width, self.height).into_bytes();
+        let mut out = format!(
+            "P5\n# calib-slam2d occupancy map\n{} {}\n255\n",
+            self.width, self.height
+        )
+        .into_bytes();
         out.extend_from_slice(&self.pixels);
         out
     }

@@ -45,13 +45,23 @@ pub struct Particle {
 impl Particle {
     /// A particle at `pose` with an empty map.
     pub fn new(pose: Pose2, delta: f64) -> Self {
-        Self { pose, log_weight: 0.0, log_weight_sum: 0.0, grid: Grid::new(delta), node: None }
+        Self {
+            pose,
+            log_weight: 0.0,
+            log_weight_sum: 0.0,
+            grid: Grid::new(delta),
+            node: None,
+        }
     }
 
     /// Appends the current pose as the path node of scan `scan`.
     pub fn push_node(&mut self, scan: usize) {
         let parent = self.node.take();
-        self.node = Some(Arc::new(Node { pose: self.pose, scan, parent }));
+        self.node = Some(Arc::new(Node {
+            pose: self.pose,
+            scan,
+            parent,
+        }));
     }
 
     /// The path as `(scan index, pose)`, oldest first.

@@ -35,16 +35,30 @@ pub struct Step<'a> {
 
 /// Draws around `matched` (see the module doc). With `proposal_half_width = 0` it returns the
 /// match itself weighted by its likelihood, as GMapping's code does.
-pub fn draw(cfg: &SlamConfig, matcher: &Matcher, motion: &MotionModel, step: &Step, matched: Pose2, rng: &mut impl Rng) -> Draw {
+pub fn draw(
+    cfg: &SlamConfig,
+    matcher: &Matcher,
+    motion: &MotionModel,
+    step: &Step,
+    matched: Pose2,
+    rng: &mut impl Rng,
+) -> Draw {
     let h = cfg.proposal_half_width;
     if h == 0 {
         let l = matcher.fit(step.grid, &matched, step.beams).log_likelihood;
-        return Draw { pose: matched, log_weight: l };
+        return Draw {
+            pose: matched,
+            log_weight: l,
+        };
     }
     // A star of samples: the match and `h` steps either side of it along each axis.
     let mut offsets = vec![Vector3::zeros()];
     for axis in 0..3 {
-        let step = if axis == 2 { cfg.proposal_astep } else { cfg.proposal_lstep };
+        let step = if axis == 2 {
+            cfg.proposal_astep
+        } else {
+            cfg.proposal_lstep
+        };
         for i in (-h..=h).filter(|&i| i != 0) {
             let mut o = Vector3::zeros();
             o[axis] = i as f64 * step;
@@ -55,15 +69,25 @@ pub fn draw(cfg: &SlamConfig, matcher: &Matcher, motion: &MotionModel, step: &St
         .iter()
         .map(|o| {
             let x = Pose2::new(matched.x + o.x, matched.y + o.y, matched.theta + o.z);
-            matcher.fit(step.grid, &x, step.beams).log_likelihood + motion.log_density(&step.prev, &step.odom, &x)
+            matcher.fit(step.grid, &x, step.beams).log_likelihood
+                + motion.log_density(&step.prev, &step.odom, &x)
         })
         .collect();
     let max = logs.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     let w: Vec<f64> = logs.iter().map(|l| (l - max).exp()).collect();
     let sum: f64 = w.iter().sum();
-    let mean: Vector3<f64> = offsets.iter().zip(&w).map(|(o, wi)| o * *wi).sum::<Vector3<f64>>() / sum;
-    let cov: Matrix3<f64> =
-        offsets.iter().zip(&w).map(|(o, wi)| (o - mean) * (o - mean).transpose() * *wi).sum::<Matrix3<f64>>() / sum;
+    let mean: Vector3<f64> = offsets
+        .iter()
+        .zip(&w)
+        .map(|(o, wi)| o * *wi)
+        .sum::<Vector3<f64>>()
+        / sum;
+    let cov: Matrix3<f64> = offsets
+        .iter()
+        .zip(&w)
+        .map(|(o, wi)| (o - mean) * (o - mean).transpose() * *wi)
+        .sum::<Matrix3<f64>>()
+        / sum;
     let n = Vector3::from_fn(|_, _| rng.sample::<f64, _>(StandardNormal));
     let regularised = cov + Matrix3::from_diagonal_element(1e-12);
     let d = match regularised.cholesky() {

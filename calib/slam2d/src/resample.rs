@@ -51,9 +51,9 @@ mod tests {
         let idx = low_variance(&w10, &mut rng);
         assert_eq!(idx.len(), 10);
         // systematic resampling: each parent gets floor or ceil of n·w copies
-        for i in 0..10 {
+        for (i, wi) in w10.iter().enumerate() {
             let c = idx.iter().filter(|&&j| j == i).count() as f64;
-            assert!((c - 10.0 * w10[i]).abs() < 1.0, "parent {i}: {c}");
+            assert!((c - 10.0 * wi).abs() < 1.0, "parent {i}: {c}");
         }
     }
 }

@@ -24,7 +24,10 @@ pub struct TapeReport {
 }
 
 fn tape_err(path: &Path, e: impl std::fmt::Display) -> SlamError {
-    SlamError::Tape { path: path.display().to_string(), msg: e.to_string() }
+    SlamError::Tape {
+        path: path.display().to_string(),
+        msg: e.to_string(),
+    }
 }
 
 /// Reads `path`: every `/scan` with the odometry pose interpolated at its stamp, and the
@@ -34,7 +37,9 @@ pub fn read_tape(path: &Path, cfg: &SlamConfig) -> Result<(SlamInput, TapeReport
     let tape = Tape::open(path).map_err(|e| tape_err(path, e))?;
     let scans: Vec<(u64, LaserScan)> = tape.read(topics::SCAN).map_err(|e| tape_err(path, e))?;
     let odom: Vec<(u64, Odometry)> = tape.read(topics::ODOM).map_err(|e| tape_err(path, e))?;
-    let tf: Vec<(u64, TFMessage)> = tape.read(topics::TF_STATIC).map_err(|e| tape_err(path, e))?;
+    let tf: Vec<(u64, TFMessage)> = tape
+        .read(topics::TF_STATIC)
+        .map_err(|e| tape_err(path, e))?;
     if scans.is_empty() {
         return Err(tape_err(path, format!("no {} messages", topics::SCAN)));
     }
@@ -43,10 +48,22 @@ pub fn read_tape(path: &Path, cfg: &SlamConfig) -> Result<(SlamInput, TapeReport
     }
     let laser_frame = scans[0].1.header.frame_id.clone();
     let mount3 = mount_of(&tf, &laser_frame).ok_or_else(|| {
-        tape_err(path, format!("{} has no transform {} → {laser_frame}", topics::TF_STATIC, topics::frame::BASE_LINK))
+        tape_err(
+            path,
+            format!(
+                "{} has no transform {} → {laser_frame}",
+                topics::TF_STATIC,
+                topics::frame::BASE_LINK
+            ),
+        )
     })?;
     check_level(&mount3, &laser_frame, cfg.max_laser_tilt)?;
-    let mut report = TapeReport { scans: scans.len(), odom: odom.len(), laser_frame, ..Default::default() };
+    let mut report = TapeReport {
+        scans: scans.len(),
+        odom: odom.len(),
+        laser_frame,
+        ..Default::default()
+    };
     let track = odometry_track(&odom, &mut report);
     let mut out = Vec::with_capacity(scans.len());
     for (_, s) in &scans {
@@ -65,14 +82,30 @@ pub fn read_tape(path: &Path, cfg: &SlamConfig) -> Result<(SlamInput, TapeReport
             odom: pose,
         });
     }
-    Ok((SlamInput { scans: out, laser_mount: Pose2::from_iso3(&mount3) }, report))
+    Ok((
+        SlamInput {
+            scans: out,
+            laser_mount: Pose2::from_iso3(&mount3),
+        },
+        report,
+    ))
 }
 
 /// The reference poses of `base_link` on `/ground_truth/base_pose` as `(stamp, pose)`, if any.
 pub fn read_ground_truth(path: &Path) -> Result<Vec<(f64, Pose2)>, SlamError> {
     let tape = Tape::open(path).map_err(|e| tape_err(path, e))?;
-    let gt: Vec<(u64, PoseStamped)> = tape.read(topics::GT_BASE_POSE).map_err(|e| tape_err(path, e))?;
-    Ok(gt.into_iter().map(|(_, p)| (p.header.stamp.to_secs_f64(), Pose2::from_iso3(&p.pose.to_iso()))).collect())
+    let gt: Vec<(u64, PoseStamped)> = tape
+        .read(topics::GT_BASE_POSE)
+        .map_err(|e| tape_err(path, e))?;
+    Ok(gt
+        .into_iter()
+        .map(|(_, p)| {
+            (
+                p.header.stamp.to_secs_f64(),
+                Pose2::from_iso3(&p.pose.to_iso()),
+            )
+        })
+        .collect())
 }
 
 /// The pose of `frame` in `base_link`, following parents through the static transforms.
@@ -97,14 +130,22 @@ fn check_level(mount: &Pose3, frame: &str, limit: f64) -> Result<(), SlamError> 
     let tilt = z.z.clamp(-1.0, 1.0).acos();
     if tilt > limit {
         let [roll, pitch, _] = calib_geom::rpy_of(mount);
-        return Err(SlamError::TiltedLaser { frame: frame.to_string(), roll, pitch, limit });
+        return Err(SlamError::TiltedLaser {
+            frame: frame.to_string(),
+            roll,
+            pitch,
+            limit,
+        });
     }
     Ok(())
 }
 
 /// Odometry as `(stamp, pose)` with strictly increasing stamps and finite poses.
 fn odometry_track(odom: &[(u64, Odometry)], report: &mut TapeReport) -> Vec<(f64, Pose2)> {
-    let mut all: Vec<(f64, Pose2)> = odom.iter().map(|(_, o)| (o.header.stamp.to_secs_f64(), o.pose2())).collect();
+    let mut all: Vec<(f64, Pose2)> = odom
+        .iter()
+        .map(|(_, o)| (o.header.stamp.to_secs_f64(), o.pose2()))
+        .collect();
     all.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut track: Vec<(f64, Pose2)> = Vec::with_capacity(all.len());
     for (t, p) in all {

@@ -39,19 +39,32 @@ impl CorrectedTrajectory {
         }
         let (ta, oa, ca) = self.keys[i - 1];
         let from_a = ca.compose(&oa.between(&o));
-        let Some(&(tb, ob, cb)) = self.keys.get(i) else { return Some(from_a) };
+        let Some(&(tb, ob, cb)) = self.keys.get(i) else {
+            return Some(from_a);
+        };
         let from_b = cb.compose(&ob.between(&o));
         Some(from_a.interpolate(&from_b, (t - ta) / (tb - ta)))
     }
 
     /// The corrected pose at every scan stamp.
     pub fn at_scans(&self) -> Vec<(f64, Pose2)> {
-        self.odom.iter().filter_map(|&(t, _)| Some((t, self.pose_at(t)?))).collect()
+        self.odom
+            .iter()
+            .filter_map(|&(t, _)| Some((t, self.pose_at(t)?)))
+            .collect()
     }
 
     /// The poses at every scan as an SE(3) trajectory (z = 0).
     pub fn to_trajectory(&self) -> Trajectory {
-        Trajectory::from_unordered(self.at_scans().into_iter().map(|(t, p)| StampedPose { t, pose: p.to_iso3() }).collect())
+        Trajectory::from_unordered(
+            self.at_scans()
+                .into_iter()
+                .map(|(t, p)| StampedPose {
+                    t,
+                    pose: p.to_iso3(),
+                })
+                .collect(),
+        )
     }
 }
 
@@ -61,15 +74,23 @@ mod tests {
 
     #[test]
     fn exact_at_keys_and_follows_odometry_between() {
-        let odom: Vec<(f64, Pose2)> = (0..=10).map(|i| (i as f64, Pose2::new(i as f64 * 0.1, 0.0, 0.0))).collect();
+        let odom: Vec<(f64, Pose2)> = (0..=10)
+            .map(|i| (i as f64, Pose2::new(i as f64 * 0.1, 0.0, 0.0)))
+            .collect();
         // The map frame is rotated by 90° and odometry under-reads by 10 % (0.1 m steps are really 0.11 m).
         let m = Pose2::new(5.0, 0.0, std::f64::consts::FRAC_PI_2);
-        let keys = vec![(0.0, odom[0].1, m), (10.0, odom[10].1, m.compose(&Pose2::new(1.1, 0.0, 0.0)))];
+        let keys = vec![
+            (0.0, odom[0].1, m),
+            (10.0, odom[10].1, m.compose(&Pose2::new(1.1, 0.0, 0.0))),
+        ];
         let tr = CorrectedTrajectory { keys, odom };
         let p = tr.pose_at(10.0).unwrap();
         assert!((p.x - 5.0).abs() < 1e-12 && (p.y - 1.1).abs() < 1e-12);
         let q = tr.pose_at(5.0).unwrap();
-        assert!((q.y - 0.55).abs() < 1e-12 && (q.x - 5.0).abs() < 1e-12, "{q:?}");
+        assert!(
+            (q.y - 0.55).abs() < 1e-12 && (q.x - 5.0).abs() < 1e-12,
+            "{q:?}"
+        );
         let r = tr.pose_at(2.5).unwrap();
         assert!((r.y - 0.275).abs() < 1e-12);
         assert!(tr.pose_at(-1.0).is_none() && tr.pose_at(10.5).is_none());

@@ -11,7 +11,14 @@ use std::path::Path;
 
 fn small_drive() -> SlamInput {
     let truth = common::path(0.5, 0.1);
-    common::drive(&truth, &Drift { scale: 0.01, ..Drift::default() }, 0.1)
+    common::drive(
+        &truth,
+        &Drift {
+            scale: 0.01,
+            ..Drift::default()
+        },
+        0.1,
+    )
 }
 
 #[test]
@@ -31,44 +38,97 @@ fn bad_ranges_and_stamps_are_dropped_and_counted() {
     for s in &mut input.scans[40..] {
         s.stamp += 10.0; // a 10 s gap
     }
-    let valid_before: usize = input.scans.iter().map(|s| s.ranges.iter().filter(|&&r| s.is_valid_range(r)).count()).sum();
+    let valid_before: usize = input
+        .scans
+        .iter()
+        .map(|s| s.ranges.iter().filter(|&&r| s.is_valid_range(r)).count())
+        .sum();
     let (clean, report) = input.sanitize();
     assert_eq!(report.scans_in, n + 2);
-    assert_eq!((report.duplicate_stamps, report.out_of_order, report.malformed), (1, 1, 1));
+    assert_eq!(
+        (
+            report.duplicate_stamps,
+            report.out_of_order,
+            report.malformed
+        ),
+        (1, 1, 1)
+    );
     assert_eq!(report.scans_kept, n - 1);
     assert_eq!(clean.scans.len(), n - 1);
     assert!(clean.scans.windows(2).all(|w| w[1].stamp > w[0].stamp));
     assert_eq!(report.gaps.len(), 1);
-    assert!((report.gaps[0].1 - report.gaps[0].0 - 10.1).abs() < 1e-6, "{:?}", report.gaps);
+    assert!(
+        (report.gaps[0].1 - report.gaps[0].0 - 10.1).abs() < 1e-6,
+        "{:?}",
+        report.gaps
+    );
     // Max-range readings (30 m here) are no-returns too; every kept range is counted once.
-    let valid_after: usize = clean.scans.iter().map(|s| s.ranges.iter().filter(|&&r| s.is_valid_range(r)).count()).sum();
+    let valid_after: usize = clean
+        .scans
+        .iter()
+        .map(|s| s.ranges.iter().filter(|&&r| s.is_valid_range(r)).count())
+        .sum();
     assert_eq!(report.total_ranges - report.invalid_ranges, valid_after);
     assert!(valid_after < valid_before);
     // The filter runs on the dirty input without panicking and reports the same.
     let mut dirty = small_drive();
     dirty.scans[5].ranges.iter_mut().for_each(|r| *r = f32::NAN);
     dirty.scans[6].ranges.clear();
-    let res = Slam::run(SlamConfig { particles: 4, ..SlamConfig::default() }, dirty).unwrap();
+    let res = Slam::run(
+        SlamConfig {
+            particles: 4,
+            ..SlamConfig::default()
+        },
+        dirty,
+    )
+    .unwrap();
     assert_eq!(res.diagnostics.input.malformed, 1);
-    assert!(matches!(Slam::run(SlamConfig::default(), SlamInput::default()), Err(SlamError::Input(_))));
+    assert!(matches!(
+        Slam::run(SlamConfig::default(), SlamInput::default()),
+        Err(SlamError::Input(_))
+    ));
 }
 
 #[test]
 fn config_reads_toml_and_rejects_bad_values() {
     let c = SlamConfig::from_toml("particles = 50\nlinear_update = 0.5\n", "test.toml").unwrap();
-    assert_eq!((c.particles, c.linear_update, c.srr, c.delta), (50, 0.5, 0.1, 0.05));
-    let e = SlamConfig::from_toml("partcles = 5", "x.toml").unwrap_err().to_string();
+    assert_eq!(
+        (c.particles, c.linear_update, c.srr, c.delta),
+        (50, 0.5, 0.1, 0.05)
+    );
+    let e = SlamConfig::from_toml("partcles = 5", "x.toml")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("x.toml") && e.contains("partcles"), "{e}");
-    let bad = SlamConfig { particles: 0, ..SlamConfig::default() };
+    let bad = SlamConfig {
+        particles: 0,
+        ..SlamConfig::default()
+    };
     assert!(Slam::run(bad, small_drive()).is_err());
 }
 
 #[test]
 fn same_seed_same_numbers_on_one_or_two_threads() {
-    let cfg = SlamConfig { particles: 8, ..SlamConfig::default() };
+    let cfg = SlamConfig {
+        particles: 8,
+        ..SlamConfig::default()
+    };
     let run = |threads: usize, seed: u64| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| Slam::run(SlamConfig { seed, ..cfg.clone() }, small_drive()).unwrap()).trajectory
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            Slam::run(
+                SlamConfig {
+                    seed,
+                    ..cfg.clone()
+                },
+                small_drive(),
+            )
+            .unwrap()
+        })
+        .trajectory
     };
     let (a, b) = (run(1, 3), run(2, 3));
     assert_eq!(a, b);
@@ -79,22 +139,41 @@ fn same_seed_same_numbers_on_one_or_two_threads() {
 fn writes_tum_pgm_yaml_and_diagnostics() {
     let input = small_drive();
     let n = input.scans.len();
-    let res = Slam::run(SlamConfig { particles: 4, ..SlamConfig::default() }, input).unwrap();
+    let res = Slam::run(
+        SlamConfig {
+            particles: 4,
+            ..SlamConfig::default()
+        },
+        input,
+    )
+    .unwrap();
     let dir = calib_testdata::scratch("slam2d_outputs");
     output::write_dir(&dir, &res).unwrap();
     let tum = calib_geom::read_tum(&dir.join("trajectory.tum")).unwrap();
     assert_eq!(tum.len(), n);
     let pgm = std::fs::read(dir.join("map.pgm")).unwrap();
     let img = output::render(&res.grid);
-    let header = format!("P5\n# calib-slam2d occupancy map\n{} {}\n255\n", img.width, img.height);
+    let header = format!(
+        "P5\n# calib-slam2d occupancy map\n{} {}\n255\n",
+        img.width, img.height
+    );
     assert_eq!(&pgm[..header.len()], header.as_bytes());
     assert_eq!(pgm.len(), header.len() + img.width * img.height);
     // The room is 20 m × 14 m: the seen area is about that at 5 cm (a few cells of noise).
-    assert!((395..=410).contains(&img.width) && (275..=290).contains(&img.height), "{}x{}", img.width, img.height);
+    assert!(
+        (395..=410).contains(&img.width) && (275..=290).contains(&img.height),
+        "{}x{}",
+        img.width,
+        img.height
+    );
     let yaml = std::fs::read_to_string(dir.join("map.yaml")).unwrap();
     assert!(yaml.contains("image: map.pgm") && yaml.contains("resolution: 0.05"));
-    let diag: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("diagnostics.json")).unwrap()).unwrap();
-    assert_eq!(diag["updates"].as_array().unwrap().len(), res.diagnostics.updates.len());
+    let diag: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("diagnostics.json")).unwrap()).unwrap();
+    assert_eq!(
+        diag["updates"].as_array().unwrap().len(),
+        res.diagnostics.updates.len()
+    );
     assert!(diag["updates"][1]["neff"].as_f64().unwrap() > 0.0);
 }
 
@@ -102,7 +181,13 @@ fn writes_tum_pgm_yaml_and_diagnostics() {
 /// scans' so they must be interpolated) and the laser mounted at `mount`.
 fn write_tape(path: &Path, input: &SlamInput, mount: &calib_geom::Pose3) {
     let mut w = TapeWriter::create(path, TapeOptions::default()).unwrap();
-    let tf = TFMessage { transforms: vec![TransformStamped::fixed(topics::frame::BASE_LINK, topics::frame::LASER, mount)] };
+    let tf = TFMessage {
+        transforms: vec![TransformStamped::fixed(
+            topics::frame::BASE_LINK,
+            topics::frame::LASER,
+            mount,
+        )],
+    };
     w.write(topics::TF_STATIC, 1, &tf).unwrap();
     let s0 = &input.scans[0];
     for (i, s) in input.scans.iter().enumerate() {
@@ -113,7 +198,12 @@ fn write_tape(path: &Path, input: &SlamInput, mount: &calib_geom::Pose3) {
                 let f = k as f64 / 5.0 - 0.01;
                 let t = s.stamp + f * (next.stamp - s.stamp) + 1.0;
                 let p = s.odom.interpolate(&next.odom, f);
-                w.write(topics::ODOM, (t * 1e9) as u64, &Odometry::planar(t, &p, 0.0, 0.0)).unwrap();
+                w.write(
+                    topics::ODOM,
+                    (t * 1e9) as u64,
+                    &Odometry::planar(t, &p, 0.0, 0.0),
+                )
+                .unwrap();
             }
         }
         let scan = LaserScan {
@@ -146,7 +236,12 @@ fn reads_a_tape_and_refuses_a_tilted_laser() {
     for (a, orig) in read.scans.iter().zip(&input.scans) {
         // Interpolated between odometry 0.01 of a scan period either side: within a tenth of a millimetre.
         assert!((a.stamp - orig.stamp - 1.0).abs() < 1e-6);
-        assert!((a.odom.x - orig.odom.x).abs() < 1e-4 && (a.odom.y - orig.odom.y).abs() < 1e-4, "{:?} vs {:?}", a.odom, orig.odom);
+        assert!(
+            (a.odom.x - orig.odom.x).abs() < 1e-4 && (a.odom.y - orig.odom.y).abs() < 1e-4,
+            "{:?} vs {:?}",
+            a.odom,
+            orig.odom
+        );
         assert_eq!(a.ranges, orig.ranges);
     }
     let tilted = pose_from_xyz_rpy([0.2, 0.0, 0.3], [0.0, 0.1, 0.0]);
@@ -155,6 +250,8 @@ fn reads_a_tape_and_refuses_a_tilted_laser() {
         Err(SlamError::TiltedLaser { pitch, .. }) => assert!((pitch - 0.1).abs() < 1e-9),
         other => panic!("expected TiltedLaser, got {:?}", other.map(|r| r.1)),
     }
-    let e = tape::read_tape(&dir.join("missing.mcap"), &SlamConfig::default()).unwrap_err().to_string();
+    let e = tape::read_tape(&dir.join("missing.mcap"), &SlamConfig::default())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("missing.mcap"), "{e}");
 }

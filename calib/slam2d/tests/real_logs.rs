@@ -10,17 +10,29 @@ use std::path::{Path, PathBuf};
 fn import_carmen(rel: &str, test: &str) -> Option<PathBuf> {
     let src = calib_testdata::shared(rel, test)?;
     let dst = calib_testdata::scratch(test).join("log.mcap");
-    calib_import::carmen::import(&src, &dst, &calib_import::carmen::CarmenOptions::default()).expect("import");
+    calib_import::carmen::import(&src, &dst, &calib_import::carmen::CarmenOptions::default())
+        .expect("import");
     Some(dst)
 }
 
 fn to_traj(poses: &[(f64, Pose2)]) -> Trajectory {
-    Trajectory::from_unordered(poses.iter().map(|&(t, p)| StampedPose { t, pose: p.to_iso3() }).collect())
+    Trajectory::from_unordered(
+        poses
+            .iter()
+            .map(|&(t, p)| StampedPose {
+                t,
+                pose: p.to_iso3(),
+            })
+            .collect(),
+    )
 }
 
 fn rpe_at(reference: &Trajectory, estimate: &Trajectory, metres: f64) -> RpeReport {
     let cfg = RpeConfig {
-        sync: SyncConfig { max_diff: 1e-6, ..SyncConfig::default() },
+        sync: SyncConfig {
+            max_diff: 1e-6,
+            ..SyncConfig::default()
+        },
         delta: metres,
         delta_unit: DeltaUnit::Metres,
         pairs_from_reference: true,
@@ -33,7 +45,12 @@ fn run_and_write(tape_path: &Path, drift: Option<&Drift>, test: &str) -> (SlamRe
     run_with(SlamConfig::default(), tape_path, drift, test)
 }
 
-fn run_with(cfg: SlamConfig, tape_path: &Path, drift: Option<&Drift>, test: &str) -> (SlamResult, usize) {
+fn run_with(
+    cfg: SlamConfig,
+    tape_path: &Path,
+    drift: Option<&Drift>,
+    test: &str,
+) -> (SlamResult, usize) {
     let (mut input, report) = tape::read_tape(tape_path, &cfg).expect("read tape");
     assert_eq!(report.outside_odometry, 0);
     if let Some(d) = drift {
@@ -78,31 +95,53 @@ fn crispness(grid: &Grid) -> f64 {
 #[test]
 fn mit_csail_raw_odometry_gives_a_consistent_map() {
     let test = "slam2d_mit_csail";
-    let Some(t) = import_carmen("laser/mit-csail.clf", test) else { return };
+    let Some(t) = import_carmen("laser/mit-csail.clf", test) else {
+        return;
+    };
     let (res, n) = run_and_write(&t, None, test);
     // Every FLASER line of the log is a scan; the filter updates about every metre.
     assert_eq!(n, 1988);
     assert_eq!(res.trajectory.at_scans().len(), 1988);
     let updates = res.diagnostics.updates.len();
     let (slam, odo) = (crispness(&res.grid), crispness(&odometry_map(&t, &res)));
-    eprintln!("mit-csail: {updates} updates, {} resamplings, crispness {slam:.3} (odometry map {odo:.3})",
-        res.diagnostics.resamplings());
+    eprintln!(
+        "mit-csail: {updates} updates, {} resamplings, crispness {slam:.3} (odometry map {odo:.3})",
+        res.diagnostics.resamplings()
+    );
     assert!((380..=480).contains(&updates), "{updates} updates");
-    assert!(slam > 0.75 && slam > odo + 0.2, "crispness {slam} vs odometry {odo}");
+    assert!(
+        slam > 0.75 && slam > odo + 0.2,
+        "crispness {slam} vs odometry {odo}"
+    );
 }
 
 fn corrected(rel: &str, test: &str, max_1m: f64, max_5m: f64) {
-    let Some(t) = import_carmen(rel, test) else { return };
+    let Some(t) = import_carmen(rel, test) else {
+        return;
+    };
     let reference = to_traj(&tape::read_ground_truth(&t).expect("reference"));
     let drift = Drift::default();
     let (input, _) = tape::read_tape(&t, &SlamConfig::default()).unwrap();
     let mut drifted = input.clone();
     drift.apply_to(&mut drifted);
-    let odo = to_traj(&drifted.scans.iter().map(|s| (s.stamp, s.odom)).collect::<Vec<_>>());
+    let odo = to_traj(
+        &drifted
+            .scans
+            .iter()
+            .map(|s| (s.stamp, s.odom))
+            .collect::<Vec<_>>(),
+    );
     let (res, _) = run_and_write(&t, Some(&drift), test);
     let est = res.trajectory.to_trajectory();
-    let (o50, s50) = (rpe_at(&reference, &odo, 50.0), rpe_at(&reference, &est, 50.0));
-    let (o5, e1, e5) = (rpe_at(&reference, &odo, 5.0), rpe_at(&reference, &est, 1.0), rpe_at(&reference, &est, 5.0));
+    let (o50, s50) = (
+        rpe_at(&reference, &odo, 50.0),
+        rpe_at(&reference, &est, 50.0),
+    );
+    let (o5, e1, e5) = (
+        rpe_at(&reference, &odo, 5.0),
+        rpe_at(&reference, &est, 1.0),
+        rpe_at(&reference, &est, 5.0),
+    );
     eprintln!(
         "{rel}: at 50 m drifted odometry {:.3} m {:.2}°, SLAM {:.3} m {:.2}°",
         o50.translation.mean, o50.rotation_deg.mean, s50.translation.mean, s50.rotation_deg.mean
@@ -115,9 +154,22 @@ fn corrected(rel: &str, test: &str, max_1m: f64, max_5m: f64) {
     );
     assert!(e1.translation.count > 300);
     // Over 50 m the injected drift is metres; the filter removes it.
-    assert!(o50.translation.mean > 3.0 && s50.translation.mean < 0.25 * o50.translation.mean, "50 m: odometry {}, SLAM {}", o50.translation.mean, s50.translation.mean);
-    assert!(e1.translation.mean < max_1m, "1 m error {}", e1.translation.mean);
-    assert!(e5.translation.mean < max_5m, "5 m error {}", e5.translation.mean);
+    assert!(
+        o50.translation.mean > 3.0 && s50.translation.mean < 0.25 * o50.translation.mean,
+        "50 m: odometry {}, SLAM {}",
+        o50.translation.mean,
+        s50.translation.mean
+    );
+    assert!(
+        e1.translation.mean < max_1m,
+        "1 m error {}",
+        e1.translation.mean
+    );
+    assert!(
+        e5.translation.mean < max_5m,
+        "5 m error {}",
+        e5.translation.mean
+    );
 }
 
 #[test]
@@ -133,14 +185,26 @@ fn csail_corrected_with_drift_recovers_the_reference() {
 #[test]
 fn breezyslam_maps_cleanly() {
     let test = "slam2d_breezyslam";
-    let Some(src) = calib_testdata::shared("laser/breezyslam-exp1.dat", test) else { return };
+    let Some(src) = calib_testdata::shared("laser/breezyslam-exp1.dat", test) else {
+        return;
+    };
     let t = calib_testdata::scratch(test).join("log.mcap");
     calib_import::breezyslam::import(&src, &t, &Default::default()).expect("import");
     // A small slow rover in a cluttered room: update every 25 cm or 0.25 rad instead of 1 m / 0.5 rad.
-    let cfg = SlamConfig { linear_update: 0.25, angular_update: 0.25, ..SlamConfig::default() };
+    let cfg = SlamConfig {
+        linear_update: 0.25,
+        angular_update: 0.25,
+        ..SlamConfig::default()
+    };
     let (res, n) = run_with(cfg, &t, None, test);
     assert_eq!(n, 756);
     let (slam, odo) = (crispness(&res.grid), crispness(&odometry_map(&t, &res)));
-    eprintln!("breezyslam: {} updates, crispness {slam:.3} (odometry map {odo:.3})", res.diagnostics.updates.len());
-    assert!(slam > 0.78 && slam > odo + 0.1, "crispness {slam} vs odometry {odo}");
+    eprintln!(
+        "breezyslam: {} updates, crispness {slam:.3} (odometry map {odo:.3})",
+        res.diagnostics.updates.len()
+    );
+    assert!(
+        slam > 0.78 && slam > odo + 0.1,
+        "crispness {slam} vs odometry {odo}"
+    );
 }

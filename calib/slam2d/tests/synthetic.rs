@@ -8,11 +8,23 @@ use calib_slam2d::{Drift, Slam, SlamConfig};
 #[test]
 fn recovers_the_true_path_around_a_loop() {
     let truth = common::path(1.25, 0.05);
-    let drift = Drift { scale: 0.03, heading_per_metre: 0.015, ..Drift::default() };
+    let drift = Drift {
+        scale: 0.03,
+        heading_per_metre: 0.015,
+        ..Drift::default()
+    };
     let input = common::drive(&truth, &drift, 0.1);
-    let (_, odo_max) = common::position_errors(&input.scans.iter().map(|s| s.odom).collect::<Vec<_>>(), &truth);
+    let (_, odo_max) = common::position_errors(
+        &input.scans.iter().map(|s| s.odom).collect::<Vec<_>>(),
+        &truth,
+    );
     let res = Slam::run(SlamConfig::default(), input).unwrap();
-    let est: Vec<Pose2> = res.trajectory.at_scans().into_iter().map(|(_, p)| p).collect();
+    let est: Vec<Pose2> = res
+        .trajectory
+        .at_scans()
+        .into_iter()
+        .map(|(_, p)| p)
+        .collect();
     assert_eq!(est.len(), truth.len());
     let (mean, max) = common::position_errors(&est, &truth);
     eprintln!("odometry max error {odo_max:.3} m; SLAM mean {mean:.4} m, max {max:.4} m, {} updates, {} resamplings",

@@ -16,7 +16,16 @@ pub fn world() -> Vec<[f64; 4]> {
     };
     rect(0.0, 0.0, 20.0, 14.0); // outer walls
     rect(3.0, 3.0, 17.0, 11.0); // central block
-    for (x, y) in [(6.0, 0.0), (11.0, 0.0), (15.5, 0.0), (4.0, 13.6), (9.0, 13.6), (14.0, 13.6), (0.0, 6.0), (19.6, 8.0)] {
+    for (x, y) in [
+        (6.0, 0.0),
+        (11.0, 0.0),
+        (15.5, 0.0),
+        (4.0, 13.6),
+        (9.0, 13.6),
+        (14.0, 13.6),
+        (0.0, 6.0),
+        (19.6, 8.0),
+    ] {
         rect(x, y, x + 0.4, y + 0.4); // pillars along the outer walls
     }
     for (x, y) in [(8.0, 2.6), (12.5, 10.9)] {
@@ -47,14 +56,14 @@ pub fn cast(walls: &[[f64; 4]], x: f64, y: f64, a: f64, max: f64) -> f64 {
 
 /// The true path: laps of the ring corridor at `step` metres, turning smoothly at the corners.
 pub fn path(laps: f64, step: f64) -> Vec<Pose2> {
-    let corners = [(1.5, 1.5), (18.5, 1.5), (18.5, 12.5), (1.5, 12.5)];
+    let corners: [(f64, f64); 4] = [(1.5, 1.5), (18.5, 1.5), (18.5, 12.5), (1.5, 12.5)];
     let mut pts = Vec::new();
     let total = laps * 4.0;
     let mut seg = 0.0;
     while seg < total {
         let i = seg as usize;
         let (a, b) = (corners[i % 4], corners[(i + 1) % 4]);
-        let len = ((b.0 - a.0) as f64).hypot(b.1 - a.1);
+        let len = (b.0 - a.0).hypot(b.1 - a.1);
         let mut s = 0.0;
         while s < len {
             let f = s / len;
@@ -87,7 +96,11 @@ pub fn drive(truth: &[Pose2], drift: &Drift, dt: f64) -> SlamInput {
                 .map(|b| {
                     let a = t.theta - std::f64::consts::FRAC_PI_2 + (b as f64).to_radians();
                     let r = cast(&walls, t.x, t.y, a, 30.0);
-                    if r >= 30.0 { 30.0 } else { (r + 0.01 * noise.gauss()) as f32 as f64 }
+                    if r >= 30.0 {
+                        30.0
+                    } else {
+                        (r + 0.01 * noise.gauss()) as f32 as f64
+                    }
                 } as f32)
                 .collect();
             Scan {
@@ -101,7 +114,10 @@ pub fn drive(truth: &[Pose2], drift: &Drift, dt: f64) -> SlamInput {
             }
         })
         .collect();
-    SlamInput { scans, laser_mount: Pose2::default() }
+    SlamInput {
+        scans,
+        laser_mount: Pose2::default(),
+    }
 }
 
 /// Seeded Gaussian noise without pulling rand's traits into every test.
@@ -123,6 +139,13 @@ impl Gauss for rand_chacha::ChaCha8Rng {
 
 /// Position error statistics (mean, max) of `est` against `truth` at the same indices.
 pub fn position_errors(est: &[Pose2], truth: &[Pose2]) -> (f64, f64) {
-    let e: Vec<f64> = est.iter().zip(truth).map(|(a, b)| (a.x - b.x).hypot(a.y - b.y)).collect();
-    (e.iter().sum::<f64>() / e.len() as f64, e.iter().cloned().fold(0.0, f64::max))
+    let e: Vec<f64> = est
+        .iter()
+        .zip(truth)
+        .map(|(a, b)| (a.x - b.x).hypot(a.y - b.y))
+        .collect();
+    (
+        e.iter().sum::<f64>() / e.len() as f64,
+        e.iter().cloned().fold(0.0, f64::max),
+    )
 }
