@@ -23,6 +23,7 @@ pub fn render_depth(
     frame: u64,
 ) -> Vec<u16> {
     let hits = cast_image(world, pose, table);
+    let depth: Vec<f64> = hits.iter().map(|h| h.map_or(f64::NAN, |h| h.t)).collect();
     let shadow_candidates = shadow_candidates(world, device, pose, table);
     let w = table.intr.width as usize;
     let (zmin, zmax) = device.depth_range;
@@ -44,14 +45,20 @@ pub fn render_depth(
                             flying_rate,
                             edge_jump,
                         } => {
-                            let z =
-                                flying(&hits, w, row, col, hit.t, flying_rate, edge_jump, &mut fly);
+                            let z = flying(
+                                &depth,
+                                w,
+                                row,
+                                col,
+                                hit.t,
+                                flying_rate,
+                                edge_jump,
+                                &mut fly,
+                            );
                             time_of_flight(z, ray, &hit, pose, std0, std_per_m, &mut rng)
                         }
                         DepthModel::StructuredLight { .. } => {
-                            let occluders = shadow_candidates
-                                .as_ref()
-                                .map(|c| occluders_of(c, ray, device));
+                            let occluders = shadow_candidates.as_deref();
                             structured_light(world, device, pose, &hit, ray, occluders, &mut rng)
                         }
                     };
@@ -72,7 +79,7 @@ pub fn render_depth(
 /// surfaces with probability `rate`: its depth lands anywhere between them (a flying pixel).
 #[allow(clippy::too_many_arguments)]
 fn flying(
-    hits: &[Option<Hit>],
+    depth: &[f64],
     w: usize,
     row: usize,
     col: usize,
@@ -81,17 +88,17 @@ fn flying(
     edge_jump: f64,
     rng: &mut impl Rng,
 ) -> f64 {
-    let h = hits.len() / w;
+    let h = depth.len() / w;
     let mut far = z;
     for (dr, dc) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
         let (r, c) = (row as i64 + dr, col as i64 + dc);
         if r < 0 || c < 0 || r >= h as i64 || c >= w as i64 {
             continue;
         }
-        if let Some(n) = hits[r as usize * w + c as usize] {
-            if (n.t - z).abs() > (far - z).abs() {
-                far = n.t;
-            }
+        // A neighbour without a surface is NaN, which never compares greater.
+        let n = depth[r as usize * w + c as usize];
+        if (n - z).abs() > (far - z).abs() {
+            far = n;
         }
     }
     let u: f64 = rng.gen();
@@ -131,7 +138,7 @@ fn structured_light(
     pose: &Pose3,
     hit: &Hit,
     ray: &Vector3<f64>,
-    occluders: Option<Vec<usize>>,
+    occluders: Option<&[(usize, Rect)]>,
     rng: &mut impl Rng,
 ) -> Option<f64> {
     let DepthModel::StructuredLight {
@@ -156,7 +163,7 @@ fn structured_light(
         .coords;
     let to_point = hit.point - proj;
     let shadow = match occluders {
-        Some(blocks) => world.cast_among(&proj, &to_point, blocks),
+        Some(c) => world.cast_among(&proj, &to_point, occluders_of(c, ray, projector[0] < 0.0)),
         None => world.cast(&proj, &to_point),
     };
     let lit = shadow.is_some_and(|h| h.t > 1.0 - 0.01 / to_point.norm());
@@ -192,21 +199,21 @@ fn shadow_candidates(
     ))
 }
 
-fn occluders_of(candidates: &[(usize, Rect)], ray: &Vector3<f64>, device: &Device) -> Vec<usize> {
-    let DepthModel::StructuredLight { projector, .. } = device.depth_model else {
-        return Vec::new();
-    };
+/// The candidates whose rectangle spans the pixel's row on the projector's side of the pixel.
+fn occluders_of<'a>(
+    candidates: &'a [(usize, Rect)],
+    ray: &'a Vector3<f64>,
+    projector_left: bool,
+) -> impl Iterator<Item = usize> + 'a {
     candidates
         .iter()
-        .filter(|(_, r)| {
-            ray.y >= r[2]
-                && ray.y <= r[3]
-                && if projector[0] < 0.0 {
-                    r[0] <= ray.x
-                } else {
-                    r[1] >= ray.x
-                }
+        .filter(move |(_, r)| {
+            let side = if projector_left {
+                r[0] <= ray.x
+            } else {
+                r[1] >= ray.x
+            };
+            ray.y >= r[2] && ray.y <= r[3] && side
         })
         .map(|(i, _)| *i)
-        .collect()
 }

@@ -333,12 +333,12 @@ fn stamp(epoch_ns: u64, s: f64) -> Time {
 
 /// One message ready to be written.
 enum Message {
-    Odometry(Odometry),
+    Odometry(Box<Odometry>),
     Pose(PoseStamped),
     Scan(calib_tape::msg::LaserScan),
     Image(Image),
     Jpeg(CompressedImage),
-    Info(calib_tape::msg::CameraInfo),
+    Info(Box<calib_tape::msg::CameraInfo>),
     Event(DriveEvent),
 }
 
@@ -357,12 +357,12 @@ impl Sink {
     fn write(&mut self, o: Out) -> Result<()> {
         let w = &mut self.writer;
         match &o.msg {
-            Message::Odometry(m) => w.write(&o.topic, o.log_ns, m)?,
+            Message::Odometry(m) => w.write(&o.topic, o.log_ns, m.as_ref())?,
             Message::Pose(m) => w.write(&o.topic, o.log_ns, m)?,
             Message::Scan(m) => w.write(&o.topic, o.log_ns, m)?,
             Message::Image(m) => w.write(&o.topic, o.log_ns, m)?,
             Message::Jpeg(m) => w.write(&o.topic, o.log_ns, m)?,
-            Message::Info(m) => w.write(&o.topic, o.log_ns, m)?,
+            Message::Info(m) => w.write(&o.topic, o.log_ns, m.as_ref())?,
             Message::Event(m) => w.write(&o.topic, o.log_ns, m)?,
         }
         *self.counts.entry(o.topic).or_default() += 1;
@@ -404,7 +404,7 @@ impl Measure<'_> {
             Kind::Odom(i) => vec![self.out(
                 topics::ODOM,
                 s,
-                Message::Odometry(self.odometry(&self.odom[*i])),
+                Message::Odometry(Box::new(self.odometry(&self.odom[*i]))),
             )],
             Kind::TrueBase => {
                 let pose = Pose::from_iso(&self.route.pose_at(s.capture));
@@ -551,7 +551,7 @@ impl Measure<'_> {
             self.out(
                 topics::color_info(name),
                 s,
-                Message::Info(intr.camera_info(header)),
+                Message::Info(Box::new(intr.camera_info(header))),
             ),
             self.out(topics::gt_camera_pose(name), s, Message::Pose(truth)),
         ])
@@ -587,7 +587,7 @@ impl Measure<'_> {
             self.out(
                 topics::depth_info(name),
                 s,
-                Message::Info(intr.camera_info(header)),
+                Message::Info(Box::new(intr.camera_info(header))),
             ),
         ]
     }

@@ -194,13 +194,18 @@ pub fn render_color(
 pub fn upsample(rgb: &[u8], from: &Intrinsics, to: &Intrinsics) -> Vec<u8> {
     let (fw, fh) = (from.width as usize, from.height as usize);
     // Source index pairs and weights, once per column and per row.
-    let taps = |n: usize, src: usize| -> Vec<(usize, usize, f32)> {
+    // Weights in 1/256 steps: integer arithmetic.
+    let taps = |n: usize, src: usize| -> Vec<(usize, usize, u32)> {
         let s = src as f64 / n as f64;
         (0..n)
             .map(|i| {
                 let x = ((i as f64 + 0.5) * s - 0.5).clamp(0.0, (src - 1) as f64);
                 let x0 = x as usize;
-                (x0, (x0 + 1).min(src - 1), (x - x0 as f64) as f32)
+                (
+                    x0,
+                    (x0 + 1).min(src - 1),
+                    ((x - x0 as f64) * 256.0).round() as u32,
+                )
             })
             .collect()
     };
@@ -215,11 +220,11 @@ pub fn upsample(rgb: &[u8], from: &Intrinsics, to: &Intrinsics) -> Vec<u8> {
             );
             for (px, &(x0, x1, ax)) in line.chunks_exact_mut(3).zip(&cols) {
                 for k in 0..3 {
-                    let (a, b) = (r0[3 * x0 + k] as f32, r0[3 * x1 + k] as f32);
-                    let (c, d) = (r1[3 * x0 + k] as f32, r1[3 * x1 + k] as f32);
-                    let top = a + (b - a) * ax;
-                    let bot = c + (d - c) * ax;
-                    px[k] = (top + (bot - top) * ay + 0.5) as u8;
+                    let (a, b) = (r0[3 * x0 + k] as u32, r0[3 * x1 + k] as u32);
+                    let (c, d) = (r1[3 * x0 + k] as u32, r1[3 * x1 + k] as u32);
+                    let top = a * (256 - ax) + b * ax;
+                    let bot = c * (256 - ax) + d * ax;
+                    px[k] = ((top * (256 - ay) + bot * ay + 32768) >> 16) as u8;
                 }
             }
         });
@@ -232,6 +237,25 @@ mod tests {
     use crate::camera::{optical_rotation, Device, DeviceModel};
     use crate::scenario::{BoxItem, RoomConfig, TextureConfig};
     use nalgebra::Translation3;
+
+    #[test]
+    fn upsampling_follows_the_scaled_pixel_grid() {
+        let to = Device::new(DeviceModel::Kinect2, 1.0, 1.0).color;
+        let from = to.scaled(0.5);
+        // A horizontal ramp: value = source column.
+        let (w, h) = (from.width as usize, from.height as usize);
+        let src: Vec<u8> = (0..w * h).flat_map(|i| [(i % w) as u8; 3]).collect();
+        let out = upsample(&src, &from, &to);
+        assert_eq!(out.len(), 3 * (to.width * to.height) as usize);
+        for u in [10usize, 101, 200] {
+            let expected = (u as f64 + 0.5) * 0.5 - 0.5;
+            let got = out[3 * (to.width as usize * 7 + u)] as f64;
+            assert!(
+                (got - expected).abs() <= 0.5 + 1e-9,
+                "column {u}: {got} vs {expected}"
+            );
+        }
+    }
 
     #[test]
     fn culled_casts_equal_full_casts() {

@@ -85,7 +85,7 @@ fn commands(cfg: &RouteConfig) -> Result<Vec<Command>> {
             let field = |k: &str| format!("route.segments[{i}].{k}");
             out.push(match *seg {
                 Segment::Straight { length } => {
-                    if !(length >= 0.0) {
+                    if length.is_nan() || length < 0.0 {
                         return Err(invalid(field("length"), "must not be negative"));
                     }
                     Command {
@@ -95,7 +95,7 @@ fn commands(cfg: &RouteConfig) -> Result<Vec<Command>> {
                     }
                 }
                 Segment::Arc { radius, angle_deg } => {
-                    if !(radius > 0.0) {
+                    if radius.is_nan() || radius <= 0.0 {
                         return Err(invalid(field("radius"), "must be positive"));
                     }
                     let w = (cfg.speed / radius).min(cfg.turn_rate);

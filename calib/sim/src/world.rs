@@ -79,7 +79,7 @@ impl World {
         };
         let mut loaded = BTreeMap::new();
         let mut material = |w: &mut World, s: &Surface, field: &str| -> Result<usize> {
-            if !(s.tile > 0.0) {
+            if s.tile.is_nan() || s.tile <= 0.0 {
                 return Err(invalid(format!("{field}.tile"), "must be positive"));
             }
             let texture = if tex.featureless {
@@ -168,7 +168,7 @@ impl World {
         field: &str,
     ) -> Result<()> {
         let (min, max) = (Vector3::from(min), Vector3::from(max));
-        if (0..3).any(|k| !(max[k] > min[k])) {
+        if (0..3).any(|k| max[k].is_nan() || max[k] <= min[k]) {
             return Err(invalid(field, format!("empty block {min:?}..{max:?}")));
         }
         if (0..3).any(|k| min[k] < -1e-9 || max[k] > self.size[k] + 1e-9) {
@@ -210,7 +210,7 @@ impl World {
                 }
             }
         }
-        if !(t > 0.0) || !t.is_finite() {
+        if t.is_nan() || t <= 0.0 || !t.is_finite() {
             return None;
         }
         let mut material = self.room[face];
