@@ -9,6 +9,7 @@ pub mod convert;
 pub mod dataset;
 mod error;
 pub mod frame;
+pub mod fusion;
 pub mod keyframe;
 pub mod local_ba;
 pub mod local_mapping;

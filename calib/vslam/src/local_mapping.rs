@@ -1,6 +1,7 @@
 //! Local mapping for a new keyframe (ORB-SLAM2's LocalMapping, run synchronously): cull recent
 //! bad map points, local bundle adjustment, cull redundant keyframes.
 
+use crate::fusion;
 use crate::keyframe::KfId;
 use crate::local_ba::{self, LocalBaConfig};
 use crate::map::Map;
@@ -23,6 +24,9 @@ pub struct MappingConfig {
     pub min_obs: usize,
     /// A keyframe is redundant when this fraction of its points is seen by 3 others (default 0.9).
     pub redundancy: f64,
+    /// Fuse the new keyframe's points with its neighbours' (default false: on 7-Scenes it merges
+    /// ~30 % of the points but so far makes the keyframe ATE and the RPE worse; docs/vslam.md).
+    pub fuse: bool,
     /// Run local bundle adjustment (default true).
     pub local_ba: bool,
     /// Local BA options.
@@ -38,6 +42,7 @@ impl Default for MappingConfig {
             ref_ratio: 0.75,
             min_obs: 1,
             redundancy: 0.9,
+            fuse: false,
             local_ba: true,
             ba: LocalBaConfig::default(),
         }
@@ -47,6 +52,9 @@ impl Default for MappingConfig {
 /// Maps with new keyframe `kf`.
 pub fn run(map: &mut Map, kf: KfId, cfg: &MappingConfig) {
     cull_recent_points(map, kf);
+    if cfg.fuse {
+        fusion::fuse_neighbors(map, kf);
+    }
     if cfg.local_ba {
         local_ba::optimize(map, kf, &cfg.ba);
     }

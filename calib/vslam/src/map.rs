@@ -278,4 +278,24 @@ impl Map {
             _ => k.t_cw,
         }
     }
+
+    /// Merges point `old` into `new`: `old`'s observations move to `new` where the keyframe does
+    /// not already see `new`, and `old` is culled.
+    pub fn replace_point(&mut self, old: PointId, new: PointId) {
+        if old == new {
+            return;
+        }
+        let obs: Vec<(KfId, usize)> = self.points[old].obs.iter().map(|(&k, &i)| (k, i)).collect();
+        for (k, i) in obs {
+            self.kfs[k].points[i] = None;
+            if !self.points[new].obs.contains_key(&k) {
+                self.add_observation(k, i, new);
+            }
+        }
+        self.points[old].obs.clear();
+        self.points[old].bad = true;
+        self.points[new].visible += self.points[old].visible;
+        self.points[new].found += self.points[old].found;
+        self.update_point(new);
+    }
 }

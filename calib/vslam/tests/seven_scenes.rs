@@ -7,11 +7,11 @@ use calib_vslam::output::{frame_trajectory, keyframe_trajectory, write_outputs};
 use calib_vslam::{Slam, SlamConfig, TrackState};
 
 /// Runs the SLAM over the first `n` frames, every `step`-th.
-fn run(n: usize, step: usize) -> Option<(Slam, Trajectory)> {
+fn run(n: usize, step: usize, cfg: SlamConfig) -> Option<(Slam, Trajectory)> {
     let dir = calib_testdata::shared("rgbd/7scenes-redkitchen", "seven_scenes_slam")?;
     let seq = SevenScenes::open(&dir).unwrap();
     assert_eq!(seq.len, 1000, "frames in the folder");
-    let mut slam = Slam::new(SlamConfig::default());
+    let mut slam = Slam::new(cfg);
     let mut reference = Vec::new();
     for i in (0..n.min(seq.len)).step_by(step) {
         let f = seq.frame(i).unwrap();
@@ -26,7 +26,7 @@ fn run(n: usize, step: usize) -> Option<(Slam, Trajectory)> {
 
 #[test]
 fn redkitchen_300_frames_tracks_with_centimetre_ate() {
-    let Some((slam, reference)) = run(300, 1) else {
+    let Some((slam, reference)) = run(300, 1, SlamConfig::default()) else {
         return;
     };
     let states: Vec<TrackState> = slam.records().iter().map(|r| r.state).collect();
@@ -65,6 +65,7 @@ fn redkitchen_300_frames_tracks_with_centimetre_ate() {
     assert!(recs.iter().filter(|r| !r["keyframe"].is_null()).count() >= kfs.len());
     // Measured (see docs/vslam.md): 5 lost, frames ATE 4.3 cm, keyframes 2.0 cm.
     assert!(lost <= 8, "{lost} frames lost");
+    assert_map_consistent(&slam);
     assert!(
         a.translation.rmse < 0.08,
         "frame ATE {} m",
@@ -75,4 +76,65 @@ fn redkitchen_300_frames_tracks_with_centimetre_ate() {
         "keyframe ATE {} m",
         k.translation.rmse
     );
+}
+
+#[test]
+fn fusion_merges_duplicate_points_and_keeps_the_map_consistent() {
+    let Some((plain, _)) = run(150, 1, SlamConfig::default()) else {
+        return;
+    };
+    let mut cfg = SlamConfig::default();
+    cfg.mapping.fuse = true;
+    let Some((fused, reference)) = run(150, 1, cfg) else {
+        return;
+    };
+    assert_map_consistent(&fused);
+    let (np, nf) = (plain.map().n_good_points(), fused.map().n_good_points());
+    eprintln!("150 frames: {np} points without fusion, {nf} with");
+    // Measured: 2390 -> 2279 over 150 frames (about 30 % over 300 frames).
+    assert!(nf < np, "fusion merged nothing: {np} -> {nf}");
+    let k = ate(
+        &reference,
+        &keyframe_trajectory(&fused),
+        &AteConfig::default(),
+    )
+    .unwrap();
+    assert!(
+        k.translation.rmse < 0.05,
+        "keyframe ATE with fusion {} m",
+        k.translation.rmse
+    );
+}
+
+/// Observations are recorded on both sides, at most once per keyframe, and never to culled
+/// elements (fusion, culling and BA outlier removal all edit them).
+fn assert_map_consistent(slam: &Slam) {
+    let map = slam.map();
+    for kf in map.kfs.iter().filter(|k| !k.bad) {
+        let mut seen = std::collections::BTreeSet::new();
+        for (i, p) in kf.points.iter().enumerate() {
+            let Some(p) = *p else { continue };
+            assert!(
+                !map.points[p].bad,
+                "keyframe {} keypoint {i} sees culled point {p}",
+                kf.id
+            );
+            assert_eq!(
+                map.points[p].obs.get(&kf.id),
+                Some(&i),
+                "point {p} does not list keyframe {}",
+                kf.id
+            );
+            assert!(seen.insert(p), "keyframe {} sees point {p} twice", kf.id);
+        }
+    }
+    for (p, mp) in map.points.iter().enumerate().filter(|(_, m)| !m.bad) {
+        for (&k, &i) in &mp.obs {
+            assert_eq!(
+                map.kfs[k].points[i],
+                Some(p),
+                "point {p} lists keyframe {k} keypoint {i}"
+            );
+        }
+    }
 }
