@@ -24,6 +24,7 @@ impl Level {
     }
 
     /// Bilinear lookup with wrap-around at fractions (`fu`, `fv`) ∈ [0, 1) of the image.
+    #[inline]
     fn bilinear(&self, fu: f64, fv: f64) -> [f32; 3] {
         let x = fu * self.w as f64 - 0.5;
         let y = fv * self.h as f64 - 0.5;
@@ -146,6 +147,7 @@ impl Texture {
 
     /// The colour at (`u`, `v`) in tile-width units (1.0 = one image width, tiled), for a pixel
     /// whose footprint on the surface is `footprint` tile widths.
+    #[inline]
     pub fn sample(&self, u: f64, v: f64, footprint: f64) -> [f32; 3] {
         let texels = footprint * self.levels[0].w as f64;
         // floor(log2(texels)) from the float's exponent.

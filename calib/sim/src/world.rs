@@ -185,6 +185,7 @@ impl World {
 
     /// The first surface along the ray, testing only the blocks `candidates` (and the room).
     /// `None` when the origin lies outside the room.
+    #[inline]
     pub fn cast_among(
         &self,
         origin: &Vector3<f64>,
@@ -262,6 +263,7 @@ impl World {
     }
 
     /// The surface's own colour at a hit, for a pixel footprint of `footprint` metres.
+    #[inline]
     pub fn albedo(&self, hit: &Hit, footprint: f64) -> [f32; 3] {
         let m = self.materials[hit.material];
         let p = hit.point;
@@ -276,6 +278,7 @@ impl World {
 
     /// The colour a camera sees at a hit: albedo lit by ambient light and the ceiling lamp
     /// (Lambertian, no shadows), 0–255.
+    #[inline]
     pub fn shade(&self, hit: &Hit, footprint: f64) -> [f32; 3] {
         let a = self.albedo(hit, footprint);
         let l = (self.light - hit.point).normalize();
