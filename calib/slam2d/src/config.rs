@@ -130,6 +130,9 @@ impl SlamConfig {
                 return bad(f, "must be positive");
             }
         }
+        if self.delta < 0.001 {
+            return bad("delta", "must be at least 0.001 m");
+        }
         if self.kernel_size < 0 || self.proposal_half_width < 0 {
             return bad("kernel_size/proposal_half_width", "must not be negative");
         }

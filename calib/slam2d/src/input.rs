@@ -43,7 +43,8 @@ pub struct InputReport {
     pub duplicate_stamps: usize,
     /// Scans dropped because their stamp went backwards.
     pub out_of_order: usize,
-    /// Scans dropped because a field (stamp, angles, odometry) was not finite, or they had no beams.
+    /// Scans dropped because a field (stamp, angles, odometry) was not finite, odometry was beyond
+    /// [`MAX_COORDINATE`], or they had no beams.
     pub malformed: usize,
     /// Beams that are NaN, infinite, zero, below `range_min` or at/above `range_max` (no-returns).
     pub invalid_ranges: usize,
@@ -52,6 +53,9 @@ pub struct InputReport {
     /// Gaps between consecutive scans longer than `gap_factor` × the median period: (from, to) in seconds.
     pub gaps: Vec<(f64, f64)>,
 }
+
+/// Odometry farther than this from its origin (metres) is treated as corrupt (it would make the grid huge).
+pub const MAX_COORDINATE: f64 = 1.0e5;
 
 /// A gap is reported when two scans are further apart than this many median periods.
 pub const GAP_FACTOR: f64 = 5.0;
@@ -70,6 +74,8 @@ impl Scan {
             && self.odom.x.is_finite()
             && self.odom.y.is_finite()
             && self.odom.theta.is_finite()
+            && self.odom.x.abs() < MAX_COORDINATE
+            && self.odom.y.abs() < MAX_COORDINATE
             && !self.ranges.is_empty()
     }
 }

@@ -29,7 +29,7 @@ pub use diagnostics::{Diagnostics, UpdateDiag};
 pub use drift::Drift;
 pub use error::SlamError;
 pub use filter::{Slam, SlamResult};
-pub use input::{InputReport, Scan, SlamInput, GAP_FACTOR};
+pub use input::{InputReport, Scan, SlamInput, GAP_FACTOR, MAX_COORDINATE};
 pub use motion::MotionModel;
 pub use particle::{Node, Particle};
 pub use trajectory::CorrectedTrajectory;

@@ -74,6 +74,7 @@ fn bad_ranges_and_stamps_are_dropped_and_counted() {
     let mut dirty = small_drive();
     dirty.scans[5].ranges.iter_mut().for_each(|r| *r = f32::NAN);
     dirty.scans[6].ranges.clear();
+    dirty.scans[7].odom.y = 1e12; // corrupt odometry must not make the grid huge
     let res = Slam::run(
         SlamConfig {
             particles: 4,
@@ -82,7 +83,7 @@ fn bad_ranges_and_stamps_are_dropped_and_counted() {
         dirty,
     )
     .unwrap();
-    assert_eq!(res.diagnostics.input.malformed, 1);
+    assert_eq!(res.diagnostics.input.malformed, 2);
     assert!(matches!(
         Slam::run(SlamConfig::default(), SlamInput::default()),
         Err(SlamError::Input(_))

@@ -111,7 +111,11 @@ fn mit_csail_raw_odometry_gives_a_consistent_map() {
     assert!((380..=480).contains(&updates), "{updates} updates");
     // Copy-on-write tiles: the 30 particles' maps together hold a few maps' worth, not 30.
     let one_map = res.grid.tile_count() * Grid::TILE_BYTES;
-    eprintln!("mit-csail: maps {} MB for 30 particles, one map {} MB", res.diagnostics.map_bytes / 1_000_000, one_map / 1_000_000);
+    eprintln!(
+        "mit-csail: maps {} MB for 30 particles, one map {} MB",
+        res.diagnostics.map_bytes / 1_000_000,
+        one_map / 1_000_000
+    );
     assert!(res.diagnostics.map_bytes < 8 * one_map);
     assert!(
         slam > 0.75 && slam > odo + 0.2,

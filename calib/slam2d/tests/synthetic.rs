@@ -35,5 +35,8 @@ fn recovers_the_true_path_around_a_loop() {
     let one_map = res.grid.tile_count() * calib_slam2d::grid::Grid::TILE_BYTES;
     let all = res.diagnostics.map_bytes;
     eprintln!("maps: {all} bytes for 30 particles, one map {one_map} bytes");
-    assert!((all as f64) < 0.6 * 30.0 * one_map as f64, "{all} vs {one_map}");
+    assert!(
+        (all as f64) < 0.6 * 30.0 * one_map as f64,
+        "{all} vs {one_map}"
+    );
 }
