@@ -42,19 +42,24 @@ fn read_all(name: &Path, bytes: Vec<u8>) -> Result<BTreeSet<Msg>, String> {
         .collect()
 }
 
-#[test]
-fn a_tape_cut_anywhere_keeps_every_complete_chunk() {
-    let dir = calib_testdata::scratch("cut_tape");
-    let path = dir.join("drive.mcap");
+/// A test drive of `seconds` written with `chunk_size` chunks; its path and bytes.
+fn drive(test: &str, seconds: f64, chunk_size: u64) -> (std::path::PathBuf, Vec<u8>) {
+    let path = calib_testdata::scratch(test).join("drive.mcap");
     common::write_drive(
         &path,
-        3.0,
+        seconds,
         TapeOptions {
-            chunk_size: 64 << 10,
+            chunk_size,
             ..TapeOptions::default()
         },
     );
-    let full = std::fs::read(&path).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    (path, bytes)
+}
+
+#[test]
+fn a_tape_cut_anywhere_keeps_every_complete_chunk() {
+    let (_, full) = drive("cut_tape", 3.0, 64 << 10);
     let chunks = chunks_of(&full);
     assert!(chunks.len() > 20, "want many chunks, got {}", chunks.len());
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
@@ -80,17 +85,7 @@ fn a_tape_cut_anywhere_keeps_every_complete_chunk() {
 
 #[test]
 fn cut_tape_reports_where_it_ends_and_keeps_its_metadata() {
-    let dir = calib_testdata::scratch("cut_tape_meta");
-    let path = dir.join("drive.mcap");
-    common::write_drive(
-        &path,
-        1.0,
-        TapeOptions {
-            chunk_size: 32 << 10,
-            ..TapeOptions::default()
-        },
-    );
-    let full = std::fs::read(&path).unwrap();
+    let (_, full) = drive("cut_tape_meta", 1.0, 32 << 10);
     let tape = Tape::from_bytes(Path::new("cut.mcap"), full[..full.len() / 2].to_vec()).unwrap();
     let (offset, why) = tape.truncated().unwrap();
     assert!(*offset as usize <= full.len() / 2, "{offset}");
@@ -104,17 +99,7 @@ fn cut_tape_reports_where_it_ends_and_keeps_its_metadata() {
 
 #[test]
 fn damaged_tapes_give_errors_with_offsets_never_panics() {
-    let dir = calib_testdata::scratch("damaged_tape");
-    let path = dir.join("drive.mcap");
-    common::write_drive(
-        &path,
-        1.0,
-        TapeOptions {
-            chunk_size: 32 << 10,
-            ..TapeOptions::default()
-        },
-    );
-    let full = std::fs::read(&path).unwrap();
+    let (_, full) = drive("damaged_tape", 1.0, 32 << 10);
     // Not an MCAP file at all.
     let e = Tape::from_bytes(Path::new("x.mcap"), b"hello world, not a tape".to_vec())
         .err()

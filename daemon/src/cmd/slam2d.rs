@@ -1,6 +1,5 @@
 //! `calibctl slam2d`: laser SLAM on a tape; writes trajectory.tum, map.pgm/.yaml, diagnostics.json.
 
-use anyhow::Context;
 use calib_slam2d::{output, tape, Drift, Slam, SlamConfig};
 use std::path::PathBuf;
 
@@ -25,12 +24,8 @@ pub struct Args {
 
 /// Runs the subcommand.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut cfg = match &args.config {
-        Some(p) => {
-            let text =
-                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-            SlamConfig::from_toml(&text, &p.display().to_string())?
-        }
+    let mut cfg = match super::config_text(args.config.as_deref())? {
+        Some((text, name)) => SlamConfig::from_toml(&text, &name)?,
         None => SlamConfig::default(),
     };
     if let Some(n) = args.particles {

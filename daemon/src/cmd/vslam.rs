@@ -1,6 +1,5 @@
 //! `calibctl vslam`: RGB-D SLAM of one camera; writes keyframes.tum, frames.tum, tracking.json.
 
-use anyhow::Context;
 use calib_vslam::dataset::SevenScenes;
 use calib_vslam::output::write_outputs;
 use calib_vslam::sequence::{run as run_sequence, Subsample};
@@ -34,12 +33,8 @@ pub struct Args {
 
 /// Runs the subcommand.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut cfg = match &args.config {
-        Some(p) => {
-            let text =
-                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-            SlamConfig::from_toml(&text, &p.display().to_string())?
-        }
+    let mut cfg = match super::config_text(args.config.as_deref())? {
+        Some((text, name)) => SlamConfig::from_toml(&text, &name)?,
         None => SlamConfig::default(),
     };
     if let Some(n) = args.features {
