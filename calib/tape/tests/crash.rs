@@ -95,6 +95,16 @@ fn cut_tape_reports_where_it_ends_and_keeps_its_metadata() {
         .topics()
         .iter()
         .any(|t| t.topic == "/scan" && t.count > 0));
+    // Reading one topic of a recovered tape through the rebuilt index yields only that topic.
+    let odom = tape.read::<calib_tape::msg::Odometry>("/odom").unwrap();
+    let counted = tape
+        .topics()
+        .into_iter()
+        .find(|t| t.topic == "/odom")
+        .unwrap()
+        .count;
+    assert!(!odom.is_empty());
+    assert_eq!(odom.len() as u64, counted);
 }
 
 #[test]
