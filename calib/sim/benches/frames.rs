@@ -4,26 +4,8 @@
 use calib_sim::{render_color, render_depth, upsample, Rig, Route, Scenario, World};
 use std::time::Instant;
 
-/// User + system CPU seconds of this process so far (Linux `/proc/self/stat`, 100 ticks/s).
-fn cpu_seconds() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let fields: Vec<&str> = stat
-        .rsplit(')')
-        .next()
-        .unwrap_or("")
-        .split_whitespace()
-        .collect();
-    let tick = |i: usize| {
-        fields
-            .get(i)
-            .and_then(|v| v.parse::<f64>().ok())
-            .unwrap_or(0.0)
-    };
-    (tick(11) + tick(12)) / 100.0
-}
-
 fn time<T>(label: &str, reps: usize, mut f: impl FnMut() -> T) -> T {
-    let (start, cpu) = (Instant::now(), cpu_seconds());
+    let (start, cpu) = (Instant::now(), calib_testdata::cpu_seconds());
     let mut out = f();
     for _ in 1..reps {
         out = f();
@@ -32,7 +14,7 @@ fn time<T>(label: &str, reps: usize, mut f: impl FnMut() -> T) -> T {
     println!(
         "{label:<28} {:>8.1} ms wall {:>8.1} ms cpu",
         start.elapsed().as_secs_f64() * 1e3 / n,
-        (cpu_seconds() - cpu) * 1e3 / n
+        (calib_testdata::cpu_seconds() - cpu) * 1e3 / n
     );
     out
 }

@@ -5,24 +5,6 @@
 use calib_sim::{simulate, Scenario, SimOptions};
 use std::time::Instant;
 
-/// User + system CPU seconds of this process so far (Linux `/proc/self/stat`, 100 ticks/s).
-fn cpu_seconds() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let fields: Vec<&str> = stat
-        .rsplit(')')
-        .next()
-        .unwrap_or("")
-        .split_whitespace()
-        .collect();
-    let tick = |i: usize| {
-        fields
-            .get(i)
-            .and_then(|v| v.parse::<f64>().ok())
-            .unwrap_or(0.0)
-    };
-    (tick(11) + tick(12)) / 100.0
-}
-
 fn main() {
     let duration = std::env::args().skip(1).find_map(|a| a.parse::<f64>().ok());
     let scenario = Scenario::builtin("thesis").expect("built-in thesis");
@@ -34,9 +16,12 @@ fn main() {
         duration,
         ..SimOptions::default()
     };
-    let (start, cpu) = (Instant::now(), cpu_seconds());
+    let (start, cpu) = (Instant::now(), calib_testdata::cpu_seconds());
     let summary = simulate(&scenario, &opts, &out, &mut |_| {}).expect("simulate");
-    let (wall, cpu) = (start.elapsed().as_secs_f64(), cpu_seconds() - cpu);
+    let (wall, cpu) = (
+        start.elapsed().as_secs_f64(),
+        calib_testdata::cpu_seconds() - cpu,
+    );
     let d = summary.duration;
     println!("thesis drive: {d:.1} s simulated in {wall:.1} s wall ({:.2}× real time), {cpu:.1} s cpu ({:.2} cpu-s per drive-s), {} threads", wall / d, cpu / d, rayon::current_num_threads());
     println!("tape: {:.1} MB", summary.bytes as f64 / 1e6);

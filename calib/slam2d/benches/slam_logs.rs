@@ -31,22 +31,6 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static ALLOC: Counting = Counting;
 
-/// CPU seconds (user + system) this process has used, from /proc/self/stat (0 where unavailable).
-fn cpu_seconds() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let after = stat.rsplit_once(')').map_or("", |s| s.1);
-    let f: Vec<f64> = after
-        .split_whitespace()
-        .filter_map(|x| x.parse().ok())
-        .collect();
-    // fields after the command: state(skipped, not numeric) ppid ... utime is the 14th field overall
-    if f.len() > 12 {
-        (f[10] + f[11]) / 100.0
-    } else {
-        0.0
-    }
-}
-
 fn list(var: &str, default: &[usize]) -> Vec<usize> {
     std::env::var(var)
         .ok()
@@ -104,7 +88,7 @@ fn main() {
                 let scans = input.scans.len();
                 let base = LIVE.load(Ordering::Relaxed);
                 PEAK.store(base, Ordering::Relaxed);
-                let (t, cpu0) = (Instant::now(), cpu_seconds());
+                let (t, cpu0) = (Instant::now(), calib_testdata::cpu_seconds());
                 let res = pool
                     .install(|| {
                         Slam::run(
@@ -117,7 +101,7 @@ fn main() {
                     })
                     .expect("slam");
                 let wall = t.elapsed().as_secs_f64();
-                let cpu = cpu_seconds() - cpu0;
+                let cpu = calib_testdata::cpu_seconds() - cpu0;
                 let peak = (PEAK.load(Ordering::Relaxed) - base) as f64 / 1e6;
                 let updates = res.diagnostics.updates.len();
                 println!(

@@ -1,10 +1,12 @@
 //! The filter on the shared real laser logs, imported to tapes with calib-import.
 //! Run with `--release`: each log is a full GMapping run at the default 30 particles.
 
-use calib_geom::{Pose2, StampedPose, Trajectory};
+mod common;
+use calib_geom::Trajectory;
 use calib_metrics::{rpe, DeltaUnit, RpeConfig, RpeReport, SyncConfig};
 use calib_slam2d::grid::Grid;
 use calib_slam2d::{output, tape, Beams, Drift, Slam, SlamConfig, SlamResult};
+use common::to_traj;
 use std::path::{Path, PathBuf};
 
 fn import_carmen(rel: &str, test: &str) -> Option<PathBuf> {
@@ -13,18 +15,6 @@ fn import_carmen(rel: &str, test: &str) -> Option<PathBuf> {
     calib_import::carmen::import(&src, &dst, &calib_import::carmen::CarmenOptions::default())
         .expect("import");
     Some(dst)
-}
-
-fn to_traj(poses: &[(f64, Pose2)]) -> Trajectory {
-    Trajectory::from_unordered(
-        poses
-            .iter()
-            .map(|&(t, p)| StampedPose {
-                t,
-                pose: p.to_iso3(),
-            })
-            .collect(),
-    )
 }
 
 fn rpe_at(reference: &Trajectory, estimate: &Trajectory, metres: f64) -> RpeReport {

@@ -1,22 +1,12 @@
 //! The filter on a whole simulated `thesis` drive (laser and odometry only, so it is quick):
 //! its trajectory against the simulator's truth, and against the raw odometry's.
 
-use calib_geom::{Pose2, StampedPose, Trajectory};
+mod common;
+use calib_geom::Pose2;
 use calib_metrics::{ate, AteConfig};
 use calib_sim::{simulate, Scenario, SimOptions};
 use calib_slam2d::{tape, Slam, SlamConfig};
-
-fn traj(poses: &[(f64, Pose2)]) -> Trajectory {
-    Trajectory::from_unordered(
-        poses
-            .iter()
-            .map(|&(t, p)| StampedPose {
-                t,
-                pose: p.to_iso3(),
-            })
-            .collect(),
-    )
-}
+use common::to_traj;
 
 #[test]
 fn simulated_thesis_drive_against_the_truth() {
@@ -41,7 +31,7 @@ fn simulated_thesis_drive_against_the_truth() {
     let (input, _) = tape::read_tape(&path, &cfg).expect("read tape");
     let odometry: Vec<(f64, Pose2)> = input.scans.iter().map(|s| (s.stamp, s.odom)).collect();
     let res = Slam::run(cfg, input).expect("slam");
-    let truth = traj(&tape::read_ground_truth(&path).expect("truth"));
+    let truth = to_traj(&tape::read_ground_truth(&path).expect("truth"));
     let sync = AteConfig {
         sync: calib_metrics::SyncConfig {
             max_diff: 0.011,
@@ -50,7 +40,7 @@ fn simulated_thesis_drive_against_the_truth() {
         ..Default::default()
     };
     let slam = ate(&truth, &res.trajectory.to_trajectory(), &sync).expect("ate");
-    let odom = ate(&truth, &traj(&odometry), &sync).expect("ate");
+    let odom = ate(&truth, &to_traj(&odometry), &sync).expect("ate");
     eprintln!(
         "simulated thesis drive: laser SLAM ATE {:.4} m (max {:.4}), raw odometry {:.4} m",
         slam.translation.rmse, slam.translation.max, odom.translation.rmse

@@ -10,17 +10,6 @@ use calib_tape::msg::{CompressedImage, Header, Image, LaserScan, Odometry};
 use calib_tape::{topics, Compression, TapeOptions, TapeWriter};
 use std::time::Instant;
 
-fn cpu_seconds() -> f64 {
-    let mut u = std::mem::MaybeUninit::<libc::rusage>::uninit();
-    // SAFETY: getrusage fills the struct it is given.
-    let u = unsafe {
-        libc::getrusage(libc::RUSAGE_SELF, u.as_mut_ptr());
-        u.assume_init()
-    };
-    let tv = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
-    tv(u.ru_utime) + tv(u.ru_stime)
-}
-
 /// A smooth room-like depth image (mm) with sensor-like noise, 0 where invalid.
 fn depth(w: u32, h: u32, k: u32) -> Vec<u8> {
     let mut seed = 0x9e37_79b9u32.wrapping_mul(k + 1);
@@ -130,7 +119,7 @@ fn run(seconds: u32, compression: Compression) {
         ..Default::default()
     };
     let (mut bytes, mut msgs) = (0usize, 0usize);
-    let (cpu0, wall0) = (cpu_seconds(), Instant::now());
+    let (cpu0, wall0) = (calib_testdata::cpu_seconds(), Instant::now());
     let mut w = TapeWriter::create(
         &path,
         TapeOptions {
@@ -216,7 +205,10 @@ fn run(seconds: u32, compression: Compression) {
         }
     }
     w.finish().expect("finish");
-    let (cpu, wall) = (cpu_seconds() - cpu0, wall0.elapsed().as_secs_f64());
+    let (cpu, wall) = (
+        calib_testdata::cpu_seconds() - cpu0,
+        wall0.elapsed().as_secs_f64(),
+    );
     let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     let _ = std::fs::remove_file(&path);
     println!(

@@ -149,3 +149,16 @@ pub fn position_errors(est: &[Pose2], truth: &[Pose2]) -> (f64, f64) {
         e.iter().cloned().fold(0.0, f64::max),
     )
 }
+
+/// Stamped planar poses as a trajectory.
+pub fn to_traj(poses: &[(f64, Pose2)]) -> calib_geom::Trajectory {
+    calib_geom::Trajectory::from_unordered(
+        poses
+            .iter()
+            .map(|&(t, p)| calib_geom::StampedPose {
+                t,
+                pose: p.to_iso3(),
+            })
+            .collect(),
+    )
+}
