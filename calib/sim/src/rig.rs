@@ -51,7 +51,8 @@ pub struct Rig {
 }
 
 impl Rig {
-    /// The rig of `scenario`; `color_scale` overrides every camera's scale; `seed` draws the nominal mounts.
+    /// The rig of `scenario`; `color_scale` overrides every camera's scale; `seed` draws the nominal
+    /// mounts (the cameras' and, when the scenario asks for it, the laser's).
     pub fn new(scenario: &Scenario, color_scale: Option<f64>, seed: u64) -> Rig {
         let nominal = &scenario.nominal;
         let laser = scenario.laser.as_ref().map(|l| l.mount.pose());
@@ -69,7 +70,13 @@ impl Rig {
                     cfg: c.clone(),
                     color_rays: RayTable::new(&device.color.scaled(c.color_render_scale)),
                     depth_rays: RayTable::new(&device.depth),
-                    nominal: nominal_mount(&mount, nominal, seed, &frame::camera_link(&c.name)),
+                    nominal: nominal_mount(
+                        &mount,
+                        nominal.translation_std,
+                        nominal.rotation_std_deg,
+                        seed,
+                        &frame::camera_link(&c.name),
+                    ),
                     mount,
                     device,
                 }
@@ -77,7 +84,15 @@ impl Rig {
             .collect();
         Rig {
             laser,
-            laser_nominal: laser.map(|l| nominal_mount(&l, nominal, seed, frame::LASER)),
+            laser_nominal: laser.map(|l| {
+                nominal_mount(
+                    &l,
+                    nominal.laser_translation_std,
+                    nominal.laser_rotation_std_deg,
+                    seed,
+                    frame::LASER,
+                )
+            }),
             cameras,
         }
     }
@@ -167,5 +182,33 @@ impl Rig {
             ));
         }
         TFMessage { transforms }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_laser_mount_is_exact_unless_the_scenario_perturbs_it() {
+        let mut sc = Scenario::builtin("thesis").unwrap();
+        let exact = Rig::new(&sc, Some(0.1), 4);
+        assert_eq!(exact.laser_nominal, exact.laser);
+        for c in &exact.cameras {
+            assert!((c.nominal.translation.vector - c.mount.translation.vector).norm() > 1e-4);
+        }
+
+        sc.nominal.laser_translation_std = 0.01;
+        sc.nominal.laser_rotation_std_deg = 1.0;
+        let off = Rig::new(&sc, Some(0.1), 4);
+        let (l, n) = (off.laser.unwrap(), off.laser_nominal.unwrap());
+        let dt = (n.translation.vector - l.translation.vector).norm();
+        let dr = n.rotation.angle_to(&l.rotation).to_degrees();
+        assert!(dt > 1e-4 && dt < 2.5 * 0.01 * 3f64.sqrt(), "{dt} m");
+        assert!(dr > 1e-3 && dr < 2.5 * 3f64.sqrt(), "{dr}°");
+        // The cameras' nominal mounts do not depend on the laser's option.
+        for (a, b) in exact.cameras.iter().zip(&off.cameras) {
+            assert_eq!(a.nominal, b.nominal);
+        }
     }
 }

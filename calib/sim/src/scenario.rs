@@ -700,13 +700,21 @@ pub struct FloorMark {
 /// How the nominal mounts written on `/tf_static` differ from the truth: each translation axis by
 /// a seeded normal draw of std `translation_std`, each rotation axis by `rotation_std_deg`, both
 /// clipped at 2.5 std — a person's rough tape-measure and protractor reading.
+///
+/// These apply to the cameras. The laser has its own stds, default 0: the method defines
+/// `base_link` through the laser's mount (the laser SLAM's trajectory becomes base_link by the
+/// `/tf_static` laser mount), so its nominal mount is exact unless a scenario asks otherwise.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct NominalConfig {
-    /// Std per axis, metres. Default 0.02.
+    /// Camera mounts: std per axis, metres. Default 0.02.
     pub translation_std: f64,
-    /// Std per axis, degrees. Default 2.
+    /// Camera mounts: std per axis, degrees. Default 2.
     pub rotation_std_deg: f64,
+    /// Laser mount: std per axis, metres. Default 0 (the nominal laser mount is the true one).
+    pub laser_translation_std: f64,
+    /// Laser mount: std per axis, degrees. Default 0.
+    pub laser_rotation_std_deg: f64,
 }
 
 impl Default for NominalConfig {
@@ -714,6 +722,8 @@ impl Default for NominalConfig {
         Self {
             translation_std: 0.02,
             rotation_std_deg: 2.0,
+            laser_translation_std: 0.0,
+            laser_rotation_std_deg: 0.0,
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use crate::camera::Intrinsics;
 use crate::noise::{gauss_clipped, rng_for};
-use crate::scenario::{ClockConfig, NominalConfig};
+use crate::scenario::ClockConfig;
 use calib_geom::{pose_from_xyz_rpy, rpy_of, Pose3};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -115,15 +115,25 @@ impl GroundTruth {
     }
 }
 
-/// The nominal version of a true mount: each axis perturbed by a clipped seeded normal draw.
-pub fn nominal_mount(truth: &Pose3, cfg: &NominalConfig, seed: u64, frame: &str) -> Pose3 {
+/// The nominal version of a true mount: each axis perturbed by a clipped seeded normal draw
+/// (std `translation_std` metres, `rotation_std_deg` degrees); exactly the truth when both are 0.
+pub fn nominal_mount(
+    truth: &Pose3,
+    translation_std: f64,
+    rotation_std_deg: f64,
+    seed: u64,
+    frame: &str,
+) -> Pose3 {
+    if translation_std == 0.0 && rotation_std_deg == 0.0 {
+        return *truth;
+    }
     let mut rng = rng_for(seed, &format!("nominal.{frame}"), 0);
     let mut d = [0.0; 6];
     for (k, v) in d.iter_mut().enumerate() {
         let std = if k < 3 {
-            cfg.translation_std
+            translation_std
         } else {
-            cfg.rotation_std_deg.to_radians()
+            rotation_std_deg.to_radians()
         };
         *v = gauss_clipped(&mut rng, std, 2.5);
     }

@@ -106,13 +106,19 @@ fn the_tape_holds_every_sensor_with_its_clock_and_the_truth_apart() {
     assert_eq!(intrinsics(info), truth.intrinsics["xtion/color"]);
     assert_eq!(info.distortion_model, "plumb_bob");
 
-    // /tf_static: nominal mounts, a few cm and degrees from the truth; the device's optical frames.
+    // /tf_static: the laser's mount exact (it defines base_link); the cameras' nominal mounts a
+    // few cm and degrees from the truth; the device's optical frames.
     let tf = tape.read::<TFMessage>(topics::TF_STATIC).unwrap();
     assert_eq!(tf.len(), 1);
     assert_eq!(tf[0].1.transforms.len(), 1 + 3 * 2);
+    assert_eq!(truth.nominal["laser"], truth.mounts["laser"]);
     for t in &tf[0].1.transforms {
         let p = t.transform.to_iso();
-        if t.header.frame_id == topics::frame::BASE_LINK {
+        if t.child_frame_id == topics::frame::LASER {
+            let l = truth.mount(topics::frame::LASER).unwrap();
+            assert!((p.translation.vector - l.translation.vector).norm() < 1e-12);
+            assert!(p.rotation.angle_to(&l.rotation) < 1e-9);
+        } else if t.header.frame_id == topics::frame::BASE_LINK {
             let truth_pose = truth.mount(&t.child_frame_id).unwrap();
             let dt = (p.translation.vector - truth_pose.translation.vector).norm();
             let dr = p.rotation.angle_to(&truth_pose.rotation).to_degrees();
