@@ -1,15 +1,9 @@
 //! Loading the six real Kinect v2 calibrations and rejecting broken ones with clear errors.
 
-use calib_register::{load_calibration, load_kinect2, Freenect2IrParams};
+mod common;
 
-const SERIALS: [&str; 6] = [
-    "001530565347",
-    "002061565347",
-    "004429261047",
-    "017436750747",
-    "155954635247",
-    "196605135147",
-];
+use calib_register::{load_calibration, load_kinect2, Freenect2IrParams};
+use common::SERIALS;
 
 #[test]
 fn all_six_devices_load_with_their_values() {

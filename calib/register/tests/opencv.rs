@@ -8,15 +8,7 @@ mod common;
 
 use calib_register::{load_kinect2, DepthImage, Distortion, Registration};
 use common::ocv::CvModel;
-
-const SERIALS: [&str; 6] = [
-    "001530565347",
-    "002061565347",
-    "004429261047",
-    "017436750747",
-    "155954635247",
-    "196605135147",
-];
+use common::SERIALS;
 
 /// The NYU frame (640×480, mm) cropped to the Kinect v2 depth size around its centre.
 fn real_depth_512x424(test: &str) -> Option<DepthImage> {

@@ -3,7 +3,7 @@
 mod common;
 
 use calib_register::{DepthColorModel, DepthImage, Registration};
-use common::{kinect_like, render_color_truth, render_depth, Scene};
+use common::{kinect_like, render_color_truth, render_depth, Scene, SERIALS};
 
 /// At a depth edge a registered pixel must hold (within this) one of the surfaces around it;
 /// a smeared or interpolated value would sit between a 1 m foreground and background.
@@ -169,14 +169,7 @@ fn noisy_depth_registers_within_the_noise() {
 
 #[test]
 fn real_kinect2_calibrations_register_the_scene_exactly() {
-    for serial in [
-        "001530565347",
-        "002061565347",
-        "004429261047",
-        "017436750747",
-        "155954635247",
-        "196605135147",
-    ] {
+    for serial in SERIALS {
         let Some(dir) = calib_testdata::shared(
             &format!("kinect2/{serial}"),
             "real_kinect2_calibrations_register_the_scene_exactly",

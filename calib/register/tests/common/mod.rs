@@ -57,6 +57,16 @@ impl Scene {
     }
 }
 
+/// The serial numbers of the six real Kinect v2 calibrations in `../shared/data/kinect2`.
+pub const SERIALS: [&str; 6] = [
+    "001530565347",
+    "002061565347",
+    "004429261047",
+    "017436750747",
+    "155954635247",
+    "196605135147",
+];
+
 /// A Kinect v2-like pair: 512×424 IR with strong distortion, 1920×1080 color, 5.2 cm baseline.
 pub fn kinect_like() -> DepthColorModel {
     let depth = Intrinsics {
