@@ -3,17 +3,14 @@
 mod common;
 
 use calib_register::{load_calibration, load_kinect2, Freenect2IrParams};
-use common::SERIALS;
+use common::kinect2_dirs;
 
 #[test]
 fn all_six_devices_load_with_their_values() {
-    for serial in SERIALS {
-        let Some(dir) = calib_testdata::shared(
-            &format!("kinect2/{serial}"),
-            "all_six_devices_load_with_their_values",
-        ) else {
-            return;
-        };
+    let Some(dirs) = kinect2_dirs("all_six_devices_load_with_their_values") else {
+        return;
+    };
+    for (serial, dir) in dirs {
         let m = load_calibration(&dir).unwrap();
         assert_eq!(
             (m.depth.width, m.depth.height, m.color.width, m.color.height),

@@ -7,8 +7,8 @@
 mod common;
 
 use calib_register::{load_kinect2, DepthImage, Distortion, Registration};
+use common::kinect2_dirs;
 use common::ocv::CvModel;
-use common::SERIALS;
 
 /// The NYU frame (640×480, mm) cropped to the Kinect v2 depth size around its centre.
 fn real_depth_512x424(test: &str) -> Option<DepthImage> {
@@ -30,10 +30,10 @@ fn matches_opencv_register_depth_on_real_calibrations() {
     };
     let valid_in = depth.data.iter().filter(|&&d| d > 0).count();
     assert!(valid_in > 150_000, "{valid_in} valid input pixels");
-    for serial in SERIALS {
-        let Some(dir) = calib_testdata::shared(&format!("kinect2/{serial}"), test) else {
-            return;
-        };
+    let Some(dirs) = kinect2_dirs(test) else {
+        return;
+    };
+    for (serial, dir) in dirs {
         let mut model = load_kinect2(&dir).unwrap();
         model.depth.dist = Distortion::default();
         model.depth_shift_mm = 0.0;

@@ -3,7 +3,7 @@
 mod common;
 
 use calib_register::{DepthColorModel, DepthImage, Registration};
-use common::{kinect_like, render_color_truth, render_depth, Scene, SERIALS};
+use common::{kinect2_dirs, kinect_like, render_color_truth, render_depth, Scene};
 
 /// At a depth edge a registered pixel must hold (within this) one of the surfaces around it;
 /// a smeared or interpolated value would sit between a 1 m foreground and background.
@@ -169,13 +169,10 @@ fn noisy_depth_registers_within_the_noise() {
 
 #[test]
 fn real_kinect2_calibrations_register_the_scene_exactly() {
-    for serial in SERIALS {
-        let Some(dir) = calib_testdata::shared(
-            &format!("kinect2/{serial}"),
-            "real_kinect2_calibrations_register_the_scene_exactly",
-        ) else {
-            return;
-        };
+    let Some(dirs) = kinect2_dirs("real_kinect2_calibrations_register_the_scene_exactly") else {
+        return;
+    };
+    for (serial, dir) in dirs {
         let model = calib_register::load_kinect2(&dir).unwrap();
         assert!(model.depth_shift_mm != 0.0);
         let r = run(model, 0.0, Some((480, 270)), false);

@@ -67,6 +67,20 @@ pub const SERIALS: [&str; 6] = [
     "196605135147",
 ];
 
+/// The six real calibration folders with their serials, or `None` (a loud skip) when the
+/// shared data is absent.
+pub fn kinect2_dirs(test: &str) -> Option<Vec<(&'static str, std::path::PathBuf)>> {
+    SERIALS
+        .iter()
+        .map(|&serial| {
+            Some((
+                serial,
+                calib_testdata::shared(&format!("kinect2/{serial}"), test)?,
+            ))
+        })
+        .collect()
+}
+
 /// A Kinect v2-like pair: 512×424 IR with strong distortion, 1920×1080 color, 5.2 cm baseline.
 pub fn kinect_like() -> DepthColorModel {
     let depth = Intrinsics {
