@@ -1,7 +1,7 @@
 //! Per-frame costs of the thesis rig: ray table setup, color and depth rendering, JPEG encoding.
 //! `cargo bench -p calib-sim --bench frames`.
 
-use calib_sim::{render_color, render_depth, upsample, Rig, Route, Scenario, World};
+use calib_sim::{cast_image, render_color, render_depth, upsample, Rig, Route, Scenario, World};
 use std::time::Instant;
 
 fn time<T>(label: &str, reps: usize, mut f: impl FnMut() -> T) -> T {
@@ -27,7 +27,10 @@ fn main() {
     for cam in &rig.cameras {
         let name = &cam.cfg.name;
         let pose = route.pose_at(20.0) * cam.base_to_color();
-        let rgb = time(&format!("{name} color render"), 5, || {
+        time(&format!("{name} color cast only"), 20, || {
+            cast_image(&world, &pose, &cam.color_rays)
+        });
+        let rgb = time(&format!("{name} color render"), 20, || {
             render_color(&world, &pose, &cam.color_rays, 2.0, 1, "c", 0)
         });
         let k = cam.device.color;

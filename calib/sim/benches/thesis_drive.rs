@@ -1,16 +1,22 @@
-//! Generates the built-in `thesis` drive at full resolution and reports wall time against the
-//! drive's length. `cargo bench -p calib-sim --bench thesis_drive [-- SECONDS]` (default: the
-//! whole drive).
+//! Generates the built-in `thesis` drive at full resolution and reports wall and CPU time
+//! against the drive's length. `cargo bench -p calib-sim --bench thesis_drive [-- SECONDS]
+//! [--keep PATH]` (default: the whole drive; `--keep` leaves the tape at PATH).
 
 use calib_sim::{simulate, Scenario, SimOptions};
 use std::time::Instant;
 
 fn main() {
-    let duration = std::env::args().skip(1).find_map(|a| a.parse::<f64>().ok());
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let duration = args.iter().find_map(|a| a.parse::<f64>().ok());
+    let keep = args
+        .iter()
+        .position(|a| a == "--keep")
+        .and_then(|i| args.get(i + 1))
+        .map(std::path::PathBuf::from);
     let scenario = Scenario::builtin("thesis").expect("built-in thesis");
     let dir = std::env::temp_dir().join(format!("calib-sim-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
-    let out = dir.join("thesis.mcap");
+    let out = keep.clone().unwrap_or_else(|| dir.join("thesis.mcap"));
     let opts = SimOptions {
         seed: 1,
         duration,

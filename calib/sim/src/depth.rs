@@ -3,8 +3,9 @@
 //! (Xtion) — in millimetres, 0 where there is no valid return.
 
 use crate::camera::{DepthModel, Device};
+use crate::cast::PixelHit;
 use crate::noise::{gauss, rng_for};
-use crate::render::{cast_image, cull, RayTable, Rect};
+use crate::render::{cast_rows, cull, RayTable, Rect};
 use crate::world::{Hit, World};
 use calib_geom::Pose3;
 use nalgebra::Vector3;
@@ -22,58 +23,97 @@ pub fn render_depth(
     stream: &str,
     frame: u64,
 ) -> Vec<u16> {
-    let hits = cast_image(world, pose, table);
-    let depth: Vec<f64> = hits.iter().map(|h| h.map_or(f64::NAN, |h| h.t)).collect();
-    let shadow_candidates = shadow_candidates(world, device, pose, table);
-    let w = table.intr.width as usize;
-    let (zmin, zmax) = device.depth_range;
-    let fly_stream = format!("{stream}.flying");
-    let rows: Vec<Vec<u16>> = (0..table.intr.height as usize)
-        .into_par_iter()
-        .map(|row| {
-            let mut rng = rng_for(seed, stream, (frame << 20) | row as u64);
-            let mut fly = rng_for(seed, &fly_stream, (frame << 20) | row as u64);
-            (0..w)
-                .map(|col| {
+    let mm = |z: Option<f64>| {
+        let (zmin, zmax) = device.depth_range;
+        match z {
+            Some(z) if z >= zmin && z <= zmax => (z * 1000.0).round().min(65535.0) as u16,
+            _ => 0,
+        }
+    };
+    let rng = |row: usize| rng_for(seed, stream, (frame << 20) | row as u64);
+    match device.depth_model {
+        DepthModel::TimeOfFlight {
+            std0,
+            std_per_m,
+            flying_rate,
+            edge_jump,
+        } => {
+            // Flying pixels need the neighbours' depth: cast the whole image first.
+            let hits = cast_rows(world, pose, table, |_, cast, _, out: &mut [PixelHit]| {
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = cast.pixel(i);
+                }
+            });
+            let depth: Vec<f64> = hits.iter().map(|h| h.t).collect();
+            let (origin, rot) = (pose.translation.vector, pose.rotation.to_rotation_matrix());
+            let w = table.intr.width as usize;
+            let fly_stream = format!("{stream}.flying");
+            let mut out = vec![0u16; hits.len()];
+            out.par_chunks_mut(w).enumerate().for_each(|(row, out)| {
+                let (mut rng, mut fly) = (
+                    rng(row),
+                    rng_for(seed, &fly_stream, (frame << 20) | row as u64),
+                );
+                for (col, o) in out.iter_mut().enumerate() {
                     let i = row * w + col;
-                    let Some(hit) = hits[i] else { return 0 };
                     let ray = &table.rays[i];
-                    let z = match device.depth_model {
-                        DepthModel::TimeOfFlight {
-                            std0,
-                            std_per_m,
-                            flying_rate,
-                            edge_jump,
-                        } => {
-                            let z = flying(
-                                &depth,
-                                w,
-                                row,
-                                col,
-                                hit.t,
-                                flying_rate,
-                                edge_jump,
-                                &mut fly,
-                            );
-                            time_of_flight(z, ray, &hit, pose, std0, std_per_m, &mut rng)
-                        }
-                        DepthModel::StructuredLight { .. } => {
-                            let occluders = shadow_candidates.as_deref();
-                            structured_light(world, device, pose, &hit, ray, occluders, &mut rng)
-                        }
+                    let Some(hit) = hits[i].hit(&origin, &(rot * ray)) else {
+                        continue;
                     };
-                    match z {
-                        Some(z) if z >= zmin && z <= zmax => {
-                            (z * 1000.0).round().min(65535.0) as u16
-                        }
-                        _ => 0,
-                    }
-                })
-                .collect()
-        })
-        .collect();
-    rows.into_iter().flatten().collect()
+                    let z = flying(&depth, w, row, col, hit.t, flying_rate, edge_jump, &mut fly);
+                    *o = mm(time_of_flight(
+                        z, ray, &hit, pose, std0, std_per_m, &mut rng,
+                    ));
+                }
+            });
+            out
+        }
+        DepthModel::StructuredLight { projector, .. } => {
+            let candidates = shadow_candidates(world, projector, pose, table);
+            let proj = pose
+                .transform_point(&Vector3::from(projector).into())
+                .coords;
+            let origin = pose.translation.vector;
+            cast_rows(world, pose, table, |row, cast, shadow, out: &mut [u16]| {
+                let rays = &table.rays[row * out.len()..(row + 1) * out.len()];
+                // Every pixel's segment from the projector, cast at once.
+                let hits: Vec<Option<Hit>> = (0..out.len()).map(|i| cast.hit(&origin, i)).collect();
+                let nan = Vector3::repeat(f64::NAN);
+                shadow.aim(
+                    out.len(),
+                    hits.iter().map(|h| h.map_or(nan, |h| h.point - proj)),
+                );
+                let keys = table.keys(row);
+                match &candidates {
+                    Some(c) => shadow.cast(world, &proj, &keys, table.in_row(c, row)),
+                    None => shadow.cast(
+                        world,
+                        &proj,
+                        &keys,
+                        (0..world.blocks.len()).map(|b| (b, EVERYWHERE)),
+                    ),
+                }
+                let mut rng = rng(row);
+                for (i, o) in out.iter_mut().enumerate() {
+                    let Some(hit) = hits[i] else { continue };
+                    let to_point = shadow.dir_at(i);
+                    let lit = shadow.pixel(i).t > 1.0 - 0.01 / to_point.norm();
+                    *o = mm(structured_light(
+                        device, pose, &hit, &rays[i], lit, &mut rng,
+                    ));
+                }
+            })
+        }
+    }
 }
+
+/// A rectangle covering the whole image plane.
+const EVERYWHERE: Rect = [
+    f64::NEG_INFINITY,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    f64::INFINITY,
+];
 
 /// On a depth edge (a 4-neighbour more than `edge_jump` away), the pixel's return mixes both
 /// surfaces with probability `rate`: its depth lands anywhere between them (a flying pixel).
@@ -130,24 +170,23 @@ fn time_of_flight(
     Some((range + gauss(rng, std)) / len)
 }
 
-/// Structured light: the projector must light the point, the incidence must not graze, and the
-/// measured disparity is noisy and quantized.
+/// Structured light: the projector must light the point (`lit`), the incidence must not graze,
+/// and the measured disparity is noisy and quantized.
 fn structured_light(
-    world: &World,
     device: &Device,
     pose: &Pose3,
     hit: &Hit,
     ray: &Vector3<f64>,
-    occluders: Option<&[(usize, Rect)]>,
+    lit: bool,
     rng: &mut impl Rng,
 ) -> Option<f64> {
     let DepthModel::StructuredLight {
         focal_baseline,
         disparity_std,
         subpixel,
-        projector,
         max_incidence_deg,
         hole_rate,
+        ..
     } = device.depth_model
     else {
         return None;
@@ -155,19 +194,8 @@ fn structured_light(
     let view = pose.rotation * ray;
     if (hit.normal.dot(&view) / view.norm()).abs() < max_incidence_deg.to_radians().cos()
         || rng.gen::<f64>() < hole_rate
+        || !lit
     {
-        return None;
-    }
-    let proj = pose
-        .transform_point(&Vector3::from(projector).into())
-        .coords;
-    let to_point = hit.point - proj;
-    let shadow = match occluders {
-        Some(c) => world.cast_among(&proj, &to_point, occluders_of(c, ray, projector[0] < 0.0)),
-        None => world.cast(&proj, &to_point),
-    };
-    let lit = shadow.is_some_and(|h| h.t > 1.0 - 0.01 / to_point.norm());
-    if !lit {
         return None;
     }
     let d = focal_baseline / hit.t + gauss(rng, disparity_std);
@@ -175,45 +203,35 @@ fn structured_light(
     (dq > 0.0).then(|| focal_baseline / dq)
 }
 
-/// Blocks that may shadow a pixel from the projector. With the projector on the optical frame's
-/// x axis, the segment projector → point projects onto the point's own image row (same
-/// normalized y), on the projector's side of the point: only blocks whose rectangle reaches
-/// there can occlude. `None` (test all blocks) for a projector off the x axis.
+/// Blocks that may shadow a pixel from the projector, each with the image rectangle where it
+/// can. With the projector on the optical frame's x axis, the segment projector → point
+/// projects onto the point's own image row (same normalized y), on the projector's side of the
+/// point: a block can occlude only pixels whose row its rectangle spans and which lie on the
+/// far side of it from the projector. `None` (test all blocks everywhere) for a projector off
+/// the x axis.
 fn shadow_candidates(
     world: &World,
-    device: &Device,
+    projector: [f64; 3],
     pose: &Pose3,
     table: &RayTable,
 ) -> Option<Vec<(usize, Rect)>> {
-    let DepthModel::StructuredLight { projector, .. } = device.depth_model else {
-        return None;
-    };
     if projector[1] != 0.0 || projector[2] != 0.0 {
         return None;
     }
     let b = table.bounds;
-    Some(cull(
-        world,
-        pose,
-        &[f64::NEG_INFINITY, f64::INFINITY, b[2], b[3]],
-    ))
-}
-
-/// The candidates whose rectangle spans the pixel's row on the projector's side of the pixel.
-fn occluders_of<'a>(
-    candidates: &'a [(usize, Rect)],
-    ray: &'a Vector3<f64>,
-    projector_left: bool,
-) -> impl Iterator<Item = usize> + 'a {
-    candidates
-        .iter()
-        .filter(move |(_, r)| {
-            let side = if projector_left {
-                r[0] <= ray.x
-            } else {
-                r[1] >= ray.x
-            };
-            ray.y >= r[2] && ray.y <= r[3] && side
-        })
-        .map(|(i, _)| *i)
+    let blocks = cull(world, pose, &[f64::NEG_INFINITY, f64::INFINITY, b[2], b[3]]);
+    let left = projector[0] < 0.0;
+    Some(
+        blocks
+            .into_iter()
+            .map(|(i, r)| {
+                let r = if left {
+                    [r[0], f64::INFINITY, r[2], r[3]]
+                } else {
+                    [f64::NEG_INFINITY, r[1], r[2], r[3]]
+                };
+                (i, r)
+            })
+            .collect(),
+    )
 }

@@ -7,6 +7,7 @@
 //! every sample → measure each from the true pose → write it. `docs/sim.md` describes the models.
 
 mod camera;
+mod cast;
 mod clock;
 mod depth;
 mod drive;

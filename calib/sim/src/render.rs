@@ -1,9 +1,11 @@
 //! Rendering camera images by ray casting: one ray per pixel from a precomputed table of pixel
 //! directions; blocks are culled per frame by their bounding rectangle in normalized image
-//! coordinates, so each pixel tests only the few blocks that can cover it. Rows run in parallel
-//! (rayon); every row's noise has its own seeded stream, so the result does not depend on threads.
+//! coordinates, then per row and per tile of the row, so each pixel tests only the few blocks
+//! that can cover it. A row's rays are cast together (`cast.rs`); rows run in parallel (rayon);
+//! every row's noise has its own seeded stream, so the result does not depend on threads.
 
 use crate::camera::Intrinsics;
+use crate::cast::{RowCast, RowKeys, TILE};
 use crate::noise::{pixel_noise3, rng_for};
 use crate::world::{Hit, World};
 use calib_geom::Pose3;
@@ -18,38 +20,83 @@ pub struct RayTable {
     /// `(x, y, 1)` per pixel, row-major (undistorted normalized coordinates).
     pub rays: Vec<Vector3<f64>>,
     rows: Vec<(f64, f64)>,
+    /// Normalized x and y per pixel (the rays' first two coordinates as arrays).
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    /// Extent of every tile of [`TILE`] pixels, row by row.
+    tiles: Vec<Rect>,
     /// Extent of all rays in normalized x and y (the field of view).
     pub(crate) bounds: Rect,
+}
+
+/// The extent (x min, x max, y min, y max) of some rays.
+fn extent<'a>(rays: impl IntoIterator<Item = &'a Vector3<f64>>) -> Rect {
+    rays.into_iter().fold(
+        [
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ],
+        |b, d| [b[0].min(d.x), b[1].max(d.x), b[2].min(d.y), b[3].max(d.y)],
+    )
 }
 
 impl RayTable {
     /// The table of `intr`.
     pub fn new(intr: &Intrinsics) -> RayTable {
         let rays = intr.rays();
+        let w = intr.width as usize;
         let rows = rays
-            .chunks(intr.width as usize)
+            .chunks(w)
             .map(|r| {
-                r.iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| {
-                        (lo.min(d.y), hi.max(d.y))
-                    })
+                let e = extent(r);
+                (e[2], e[3])
             })
             .collect();
-        let bounds = rays.iter().fold(
-            [
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-            ],
-            |b, d| [b[0].min(d.x), b[1].max(d.x), b[2].min(d.y), b[3].max(d.y)],
-        );
+        let tiles = rays
+            .chunks(w)
+            .flat_map(|r| r.chunks(TILE).map(extent))
+            .collect();
         RayTable {
             intr: *intr,
+            xs: rays.iter().map(|r| r.x).collect(),
+            ys: rays.iter().map(|r| r.y).collect(),
+            tiles,
+            bounds: extent(&rays),
             rays,
             rows,
-            bounds,
         }
+    }
+
+    /// The rays of image row `row`.
+    fn row(&self, row: usize) -> &[Vector3<f64>] {
+        let w = self.intr.width as usize;
+        &self.rays[row * w..(row + 1) * w]
+    }
+
+    /// What the pixels of row `row` are culled by.
+    pub(crate) fn keys(&self, row: usize) -> RowKeys<'_> {
+        let w = self.intr.width as usize;
+        let per_row = w.div_ceil(TILE);
+        RowKeys {
+            x: &self.xs[row * w..(row + 1) * w],
+            y: &self.ys[row * w..(row + 1) * w],
+            tiles: &self.tiles[row * per_row..(row + 1) * per_row],
+        }
+    }
+
+    /// The candidates (from [`cull`]) whose rectangle reaches row `row`'s extent in y.
+    pub(crate) fn in_row<'a>(
+        &self,
+        candidates: &'a [(usize, Rect)],
+        row: usize,
+    ) -> impl Iterator<Item = (usize, Rect)> + 'a {
+        let (ylo, yhi) = self.rows[row];
+        candidates
+            .iter()
+            .filter(move |(_, r)| r[2] <= yhi && r[3] >= ylo)
+            .copied()
     }
 }
 
@@ -110,47 +157,57 @@ pub(crate) fn cull(world: &World, pose: &Pose3, fov: &Rect) -> Vec<(usize, Rect)
     out
 }
 
-/// Casts every pixel's ray of a camera at `pose` (map ← optical frame) and maps each hit with
-/// `pixel(hit, ray, row_rng)` into one output row; rows run in parallel.
-fn cast_rows<T: Send + Copy + Default, R>(
+/// Casts every pixel's ray of a camera at `pose` (map ← optical frame), row by row in parallel,
+/// and hands each row's casts to `row_fn(row, casts, spare, out_row)` (`spare` is scratch for
+/// secondary rays).
+pub(crate) fn cast_rows<T: Send + Copy + Default>(
     world: &World,
     pose: &Pose3,
     table: &RayTable,
-    row_rng: impl Fn(usize) -> R + Sync,
-    pixel: impl Fn(Option<Hit>, &Vector3<f64>, &Vector3<f64>, &mut R) -> T + Sync,
+    row_fn: impl Fn(usize, &RowCast, &mut RowCast, &mut [T]) + Sync,
 ) -> Vec<T> {
     let candidates = cull(world, pose, &table.bounds);
     let origin = pose.translation.vector;
     let rot = pose.rotation.to_rotation_matrix();
     let w = table.intr.width as usize;
     let mut out = vec![T::default(); table.rays.len()];
-    out.par_chunks_mut(w)
-        .zip(table.rays.par_chunks(w))
-        .enumerate()
-        .for_each(|(row, (out, rays))| {
-            let (ylo, yhi) = table.rows[row];
-            let here: Vec<(usize, Rect)> = candidates
-                .iter()
-                .filter(|(_, r)| r[2] <= yhi && r[3] >= ylo)
-                .copied()
-                .collect();
-            let mut rng = row_rng(row);
-            for (o, ray) in out.iter_mut().zip(rays) {
-                let dir = rot * ray;
-                let blocks = here.iter().filter(|(_, r)| {
-                    ray.x >= r[0] && ray.x <= r[1] && ray.y >= r[2] && ray.y <= r[3]
-                });
-                let hit = world.cast_among(&origin, &dir, blocks.map(|(i, _)| *i));
-                *o = pixel(hit, ray, &dir, &mut rng);
-            }
-        });
+    out.par_chunks_mut(w).enumerate().for_each_init(
+        <(RowCast, RowCast)>::default,
+        |(cast, spare), (row, out)| {
+            cast.aim(w, table.row(row).iter().map(|r| rot * r));
+            cast.cast(
+                world,
+                &origin,
+                &table.keys(row),
+                table.in_row(&candidates, row),
+            );
+            row_fn(row, cast, spare, out);
+        },
+    );
     out
+}
+
+/// Casts every pixel's ray and maps each hit with `pixel(hit, ray, dir, row_rng)`.
+fn cast_pixels<T: Send + Copy + Default, R>(
+    world: &World,
+    pose: &Pose3,
+    table: &RayTable,
+    row_rng: impl Fn(usize) -> R + Sync,
+    pixel: impl Fn(Option<Hit>, &Vector3<f64>, &Vector3<f64>, &mut R) -> T + Sync,
+) -> Vec<T> {
+    let origin = pose.translation.vector;
+    cast_rows(world, pose, table, |row, cast, _, out| {
+        let mut rng = row_rng(row);
+        for (i, (o, ray)) in out.iter_mut().zip(table.row(row)).enumerate() {
+            *o = pixel(cast.hit(&origin, i), ray, &cast.dir_at(i), &mut rng);
+        }
+    })
 }
 
 /// The surface seen by every pixel of a camera at `pose` (map ← optical frame); the hit's `t` is
 /// the z depth in the optical frame.
 pub fn cast_image(world: &World, pose: &Pose3, table: &RayTable) -> Vec<Option<Hit>> {
-    cast_rows(world, pose, table, |_| (), |hit, _, _, _| hit)
+    cast_pixels(world, pose, table, |_| (), |hit, _, _, _| hit)
 }
 
 /// An rgb8 color image of a camera at `pose` (map ← optical frame): surface colour, lighting and
@@ -165,7 +222,7 @@ pub fn render_color(
     frame: u64,
 ) -> Vec<u8> {
     let f = table.intr.fx.min(table.intr.fy);
-    let px: Vec<[u8; 3]> = cast_rows(
+    let px: Vec<[u8; 3]> = cast_pixels(
         world,
         pose,
         table,

@@ -26,7 +26,7 @@ pub struct Block {
     pub min: Vector3<f64>,
     /// Upper corner.
     pub max: Vector3<f64>,
-    material: usize,
+    pub(crate) material: usize,
 }
 
 /// Where a ray meets the world.
@@ -41,6 +41,28 @@ pub struct Hit {
     /// Axis of the normal (0 x, 1 y, 2 z).
     pub axis: usize,
     material: usize,
+}
+
+impl Hit {
+    /// The hit at `origin + t·dir` on a face normal to `axis`, of `material`.
+    #[inline]
+    pub(crate) fn at(
+        origin: &Vector3<f64>,
+        dir: &Vector3<f64>,
+        t: f64,
+        axis: usize,
+        material: usize,
+    ) -> Hit {
+        let mut normal = Vector3::zeros();
+        normal[axis] = -dir[axis].signum();
+        Hit {
+            t,
+            point: origin + dir * t,
+            normal,
+            axis,
+            material,
+        }
+    }
 }
 
 /// The simulated room.
@@ -231,15 +253,12 @@ impl World {
                 (t, axis, material) = (near, near_axis, b.material);
             }
         }
-        let mut normal = Vector3::zeros();
-        normal[axis] = -dir[axis].signum();
-        Some(Hit {
-            t,
-            point: origin + dir * t,
-            normal,
-            axis,
-            material,
-        })
+        Some(Hit::at(origin, dir, t, axis, material))
+    }
+
+    /// Materials of the room's faces: west, east, south, north, floor, ceiling.
+    pub(crate) fn room_materials(&self) -> [usize; 6] {
+        self.room
     }
 
     /// Distance from `p` to the nearest modelled surface (walls, floor, ceiling, blocks).
