@@ -58,6 +58,20 @@ pub enum VslamError {
     /// Writing a TUM file failed.
     #[error(transparent)]
     Geom(#[from] calib_geom::GeomError),
+    /// A tape could not be read.
+    #[error(transparent)]
+    Tape(#[from] calib_tape::TapeError),
+    /// A depth-to-color model or registration was refused.
+    #[error(transparent)]
+    Register(#[from] calib_register::RegisterError),
+    /// A tape topic is missing or one of its messages has a bad field.
+    #[error("{topic}: {msg}")]
+    Topic {
+        /// The topic (or `/tf_static` frame chain) concerned.
+        topic: String,
+        /// What is missing or wrong, naming the field.
+        msg: String,
+    },
 }
 
 /// Result alias of the crate.

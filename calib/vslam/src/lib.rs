@@ -3,10 +3,11 @@
 //! Frames come in as plain [`RgbdFrame`] structs (RGB8 color, depth in metres registered to the
 //! color camera, pinhole intrinsics), so the core does not depend on the tape format.
 //! [`Slam::track`] takes one frame at a time; [`output`] writes keyframes.tum, frames.tum and
-//! tracking.json.
+//! tracking.json; [`tape::run_tape`] runs it over one camera of a drive tape.
 
 pub mod convert;
 pub mod dataset;
+pub mod depth_fill;
 mod error;
 pub mod frame;
 pub mod fusion;
@@ -17,14 +18,19 @@ pub mod map;
 pub mod matcher;
 pub mod orb;
 pub mod output;
+pub mod pairing;
 pub mod pnp;
 pub mod pose_opt;
 pub mod relative;
 pub mod sequence;
 pub mod slam;
+pub mod tape;
+pub mod tape_camera;
+pub mod tape_images;
 pub mod tracking;
 
 pub use error::{Result, VslamError};
 pub use frame::{Frame, FrameConfig, Intrinsics, RgbdFrame};
 pub use orb::OrbConfig;
 pub use slam::{FrameRecord, FrameTiming, Slam, SlamConfig, TrackState};
+pub use tape::{cameras_on_tape, run_tape, write_run, CameraRun, TapeOptions};

@@ -17,12 +17,29 @@ pub struct LoopRecord {
     pub inliers: usize,
 }
 
-#[derive(serde::Serialize)]
-struct TrackingJson<'a> {
-    frames: &'a [FrameRecord],
-    keyframes: usize,
-    map_points: usize,
-    loop_closures: &'a [LoopRecord],
+/// What tracking.json holds: one record per frame fed, map totals, loop closures.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Tracking {
+    /// State, counts and keyframe of every frame fed to the SLAM.
+    pub frames: Vec<FrameRecord>,
+    /// Keyframes in the final map (culled ones excluded).
+    pub keyframes: usize,
+    /// Good map points in the final map.
+    pub map_points: usize,
+    /// Loop closures, in the order they were made.
+    pub loop_closures: Vec<LoopRecord>,
+}
+
+impl Tracking {
+    /// The tracking summary of `slam` as it stands.
+    pub fn of(slam: &Slam) -> Tracking {
+        Tracking {
+            frames: slam.records().to_vec(),
+            keyframes: slam.map().good_keyframes().count(),
+            map_points: slam.map().n_good_points(),
+            loop_closures: slam.loop_closures().to_vec(),
+        }
+    }
 }
 
 fn trajectory(poses: Vec<(usize, f64, calib_geom::Pose3)>) -> Trajectory {
@@ -46,20 +63,29 @@ pub fn frame_trajectory(slam: &Slam) -> Trajectory {
 
 /// Writes keyframes.tum, frames.tum and tracking.json into `dir` (created if missing).
 pub fn write_outputs(slam: &Slam, dir: &Path) -> Result<()> {
+    write_files(
+        dir,
+        &keyframe_trajectory(slam),
+        &frame_trajectory(slam),
+        &Tracking::of(slam),
+    )
+}
+
+/// Writes the three output files from their contents into `dir` (created if missing).
+pub fn write_files(
+    dir: &Path,
+    keyframes: &Trajectory,
+    frames: &Trajectory,
+    tracking: &Tracking,
+) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|source| VslamError::Io {
         path: dir.into(),
         source,
     })?;
-    write_tum(&dir.join("keyframes.tum"), &keyframe_trajectory(slam))?;
-    write_tum(&dir.join("frames.tum"), &frame_trajectory(slam))?;
-    let json = TrackingJson {
-        frames: slam.records(),
-        keyframes: slam.map().good_keyframes().count(),
-        map_points: slam.map().n_good_points(),
-        loop_closures: slam.loop_closures(),
-    };
+    write_tum(&dir.join("keyframes.tum"), keyframes)?;
+    write_tum(&dir.join("frames.tum"), frames)?;
     let path = dir.join("tracking.json");
-    let text = serde_json::to_string_pretty(&json).map_err(|source| VslamError::Json {
+    let text = serde_json::to_string_pretty(tracking).map_err(|source| VslamError::Json {
         path: path.clone(),
         source,
     })?;

@@ -4,7 +4,8 @@ use crate::frame::RgbdFrame;
 use crate::slam::{Slam, SlamConfig};
 use crate::{Result, VslamError};
 
-/// Which frames of a sequence are fed to the SLAM.
+/// Which frames of a sequence are fed to the SLAM: every n-th, then (optionally) only those
+/// the motion model says have moved enough since the last frame fed.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default)]
 pub struct Subsample {
@@ -12,6 +13,13 @@ pub struct Subsample {
     pub every: usize,
     /// Stop after this many input frames (default: no limit).
     pub max_frames: Option<usize>,
+    /// Minimum motion: skip a frame while the constant-velocity prediction since the last frame
+    /// fed is below this translation, metres (default 0: off).
+    pub min_translation: f64,
+    /// Minimum motion: ... and below this rotation, degrees (default 0: off).
+    pub min_rotation_deg: f64,
+    /// Minimum motion never skips more than this many frames in a row (default 4).
+    pub max_skip: usize,
 }
 
 impl Default for Subsample {
@@ -19,25 +27,105 @@ impl Default for Subsample {
         Subsample {
             every: 1,
             max_frames: None,
+            min_translation: 0.0,
+            min_rotation_deg: 0.0,
+            max_skip: 4,
         }
     }
 }
 
-/// Runs a fresh SLAM over `frames` (each read lazily), keeping every `sub.every`-th.
+/// Applies a [`Subsample`] to a stream of frames, one decision per input frame.
+#[derive(Debug, Clone)]
+pub struct Gate {
+    sub: Subsample,
+    seen: usize,
+    skipped: usize,
+}
+
+impl Gate {
+    /// A gate at the start of a sequence; refuses `every == 0`.
+    pub fn new(sub: Subsample) -> Result<Gate> {
+        if sub.every == 0 {
+            return Err(VslamError::Config(
+                "subsample.every must be at least 1".into(),
+            ));
+        }
+        let finite = |v: f64| v.is_finite() && v >= 0.0;
+        if !finite(sub.min_translation) || !finite(sub.min_rotation_deg) {
+            return Err(VslamError::Config(
+                "subsample.min_translation and min_rotation_deg must be finite and >= 0".into(),
+            ));
+        }
+        Ok(Gate {
+            sub,
+            seen: 0,
+            skipped: 0,
+        })
+    }
+
+    /// True once `max_frames` input frames have been seen.
+    pub fn done(&self) -> bool {
+        self.sub.max_frames.is_some_and(|m| self.seen >= m)
+    }
+
+    /// Whether the next input frame, captured at `stamp`, is fed to `slam`.
+    pub fn admit(&mut self, stamp: f64, slam: &Slam) -> bool {
+        let i = self.seen;
+        self.seen += 1;
+        if i % self.sub.every != 0 {
+            return false;
+        }
+        let moved = self.skipped >= self.sub.max_skip || predicted_enough(&self.sub, stamp, slam);
+        self.skipped = if moved { 0 } else { self.skipped + 1 };
+        moved
+    }
+}
+
+/// Whether the constant-velocity motion since the last frame fed reaches the minimum motion;
+/// true when minimum motion is off or the last two frames fed were not both tracked.
+fn predicted_enough(sub: &Subsample, stamp: f64, slam: &Slam) -> bool {
+    if sub.min_translation <= 0.0 && sub.min_rotation_deg <= 0.0 {
+        return true;
+    }
+    let recs = slam.records();
+    let [.., a, b] = recs else {
+        return true;
+    };
+    let pose = |r: &crate::FrameRecord| {
+        r.relative
+            .map(|(kf, rel)| rel * slam.map().keyframe_pose(kf))
+    };
+    let (Some(pa), Some(pb)) = (pose(a), pose(b)) else {
+        return true;
+    };
+    let dt = b.stamp - a.stamp;
+    if dt <= 0.0 {
+        return true;
+    }
+    let step = pb * pa.inverse();
+    let ahead = (stamp - b.stamp) / dt;
+    let translation = step.translation.vector.norm() * ahead;
+    let rotation = step.rotation.angle().to_degrees() * ahead;
+    (sub.min_translation > 0.0 && translation >= sub.min_translation)
+        || (sub.min_rotation_deg > 0.0 && rotation >= sub.min_rotation_deg)
+}
+
+/// Runs a fresh SLAM over `frames` (each read lazily), fed through a [`Gate`] of `sub`.
 pub fn run(
     frames: impl Iterator<Item = Result<RgbdFrame>>,
     cfg: SlamConfig,
     sub: Subsample,
 ) -> Result<Slam> {
-    if sub.every == 0 {
-        return Err(VslamError::Config(
-            "subsample.every must be at least 1".into(),
-        ));
-    }
+    let mut gate = Gate::new(sub)?;
     let mut slam = Slam::new(cfg);
-    let limit = sub.max_frames.unwrap_or(usize::MAX);
-    for f in frames.take(limit).step_by(sub.every) {
-        slam.track(&f?)?;
+    for f in frames {
+        if gate.done() {
+            break;
+        }
+        let f = f?;
+        if gate.admit(f.stamp, &slam) {
+            slam.track(&f)?;
+        }
     }
     Ok(slam)
 }
@@ -77,7 +165,7 @@ mod tests {
             SlamConfig::default(),
             Subsample {
                 every: 0,
-                max_frames: None,
+                ..Subsample::default()
             },
         )
         .unwrap_err();

@@ -1,0 +1,263 @@
+//! The SLAM over one camera of a drive tape: color and depth streamed from the tape, paired by
+//! stamp, brought into one pinhole camera ([`crate::tape_images`]), subsampled, tracked.
+
+use crate::frame::{Intrinsics, RgbdFrame};
+use crate::output::{self, Tracking};
+use crate::pairing::Pairer;
+use crate::sequence::{Gate, Subsample};
+use crate::slam::{Slam, SlamConfig};
+use crate::tape_camera::{self, CameraTopics};
+use crate::tape_images::{slam_camera, ColorPath, DepthPath};
+use crate::{Result, VslamError};
+use calib_geom::Trajectory;
+use calib_register::DepthKind;
+use calib_tape::msg::{CompressedImage, Image};
+use calib_tape::{topics, RawMessage, Tape};
+use std::path::Path;
+
+/// Options for running the SLAM over one camera of a drive tape.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct TapeOptions {
+    /// The camera (the `<cam>` of `/<cam>/color/...`; default empty: the tape's only camera).
+    pub camera: String,
+    /// Color resolution scale for the SLAM (default `None`: 0.5 for a 1920×1080 Kinect v2
+    /// color stream, giving 960×540; 1.0 otherwise).
+    pub color_scale: Option<f64>,
+    /// Which frames are fed (default: every 2nd, minimum motion off; see [`Subsample`]).
+    pub subsample: Subsample,
+    /// A color frame takes the depth frame nearest in stamp within this many seconds
+    /// (default 0.04: the nearest frame of an unsynchronized 15 Hz stream is ≤ 33 ms away).
+    pub pair_tolerance_s: f64,
+}
+
+impl Default for TapeOptions {
+    fn default() -> Self {
+        TapeOptions {
+            camera: String::new(),
+            color_scale: None,
+            subsample: Subsample {
+                every: 2,
+                ..Subsample::default()
+            },
+            pair_tolerance_s: 0.04,
+        }
+    }
+}
+
+/// The result of one camera's pass: trajectories of the color optical frame relative to the
+/// first keyframe, and what tracking.json holds.
+#[derive(Debug, Clone)]
+pub struct CameraRun {
+    /// The camera.
+    pub camera: String,
+    /// Keyframe poses (after loop closure): the trajectory the aligner uses.
+    pub keyframes: Trajectory,
+    /// Every tracked frame's pose.
+    pub frames: Trajectory,
+    /// Per-frame states and counts, map totals, loop closures.
+    pub tracking: Tracking,
+    /// Color frames read from the tape.
+    pub frames_read: usize,
+    /// Frames fed to the SLAM (after subsampling, with depth).
+    pub frames_fed: usize,
+    /// Color frames picked by the subsampling that had no depth within the tolerance.
+    pub unpaired: usize,
+    /// The color and depth topics read.
+    pub topics: CameraTopics,
+    /// The pinhole camera the SLAM ran in (size, intrinsics).
+    pub width: u32,
+    /// Height of that camera, pixels.
+    pub height: u32,
+    /// Its intrinsics.
+    pub intrinsics: Intrinsics,
+}
+
+/// Cameras on the tape with both a color and a depth stream, sorted by name.
+pub fn cameras_on_tape(tape: &Tape) -> Vec<String> {
+    let mut cams: Vec<String> = tape
+        .topics()
+        .iter()
+        .filter_map(|t| topics::camera_of(&t.topic).map(str::to_string))
+        .collect();
+    cams.sort();
+    cams.dedup();
+    cams.retain(|c| CameraTopics::find(tape, c).is_some());
+    cams
+}
+
+/// The camera named in `opts`, or the tape's only one.
+fn pick_camera(tape: &Tape, opts: &TapeOptions) -> Result<String> {
+    let cams = cameras_on_tape(tape);
+    if !opts.camera.is_empty() {
+        if cams.contains(&opts.camera) {
+            return Ok(opts.camera.clone());
+        }
+        return Err(VslamError::Topic {
+            topic: topics::color_image(&opts.camera),
+            msg: format!(
+                "camera {:?} has no color and depth topics on this tape (cameras: {cams:?})",
+                opts.camera
+            ),
+        });
+    }
+    match cams.as_slice() {
+        [one] => Ok(one.clone()),
+        _ => Err(VslamError::Config(format!(
+            "name a camera: the tape has {cams:?}"
+        ))),
+    }
+}
+
+/// The per-model default color scale: half for a 1920×1080 (Kinect v2) stream.
+fn default_scale(width: u32, height: u32) -> f64 {
+    if (width, height) == (1920, 1080) {
+        0.5
+    } else {
+        1.0
+    }
+}
+
+/// Everything needed to turn one camera's messages into frames.
+struct Input {
+    topics: CameraTopics,
+    color: ColorPath,
+    depth: DepthPath,
+    camera: calib_register::Intrinsics,
+}
+
+impl Input {
+    fn open(tape: &Tape, cam: &str, scale: Option<f64>) -> Result<Input> {
+        let t = CameraTopics::find(tape, cam).expect("picked cameras have topics");
+        let color_topic = topics::color_info(cam);
+        let color_info = tape_camera::first_info(tape, &color_topic)?;
+        let color = tape_camera::intrinsics_of(&color_info, &color_topic)?;
+        let scale = scale.unwrap_or_else(|| default_scale(color.width, color.height));
+        let camera = slam_camera(&color, scale)?;
+        let depth = match t.kind {
+            DepthKind::Registered => DepthPath::registered(&t.depth, color, camera)?,
+            DepthKind::Raw => {
+                let depth_topic = topics::depth_info(cam);
+                let depth_info = tape_camera::first_info(tape, &depth_topic)?;
+                let d = tape_camera::intrinsics_of(&depth_info, &depth_topic)?;
+                let transform = tape_camera::depth_to_color(
+                    tape,
+                    &tape_camera::frame_of(&depth_info, topics::frame::depth_optical(cam)),
+                    &tape_camera::frame_of(&color_info, topics::frame::color_optical(cam)),
+                )?;
+                DepthPath::raw(&t.depth, d, transform, camera)?
+            }
+        };
+        Ok(Input {
+            color: ColorPath::new(&t.color, color, camera)?,
+            topics: t,
+            depth,
+            camera,
+        })
+    }
+
+    /// The color message's header stamp, seconds.
+    fn color_stamp(&self, m: &RawMessage) -> Result<f64> {
+        Ok(if self.topics.compressed {
+            m.decode::<CompressedImage>()?.header.stamp.to_secs_f64()
+        } else {
+            m.decode::<Image>()?.header.stamp.to_secs_f64()
+        })
+    }
+
+    fn frame(&self, stamp: f64, color: &RawMessage, depth: &Image) -> Result<RgbdFrame> {
+        let rgb = if self.topics.compressed {
+            self.color.compressed(&color.decode::<CompressedImage>()?)?
+        } else {
+            self.color.raw(&color.decode::<Image>()?)?
+        };
+        let k = &self.camera;
+        Ok(RgbdFrame {
+            stamp,
+            width: k.width,
+            height: k.height,
+            color: rgb,
+            depth_m: self.depth.metres(depth)?,
+            intrinsics: Intrinsics {
+                fx: k.fx,
+                fy: k.fy,
+                cx: k.cx,
+                cy: k.cy,
+            },
+        })
+    }
+}
+
+/// Runs the SLAM over one camera of the tape at `path`; `progress(done, total)` after each
+/// color frame read.
+pub fn run_tape(
+    path: &Path,
+    opts: &TapeOptions,
+    cfg: SlamConfig,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<CameraRun> {
+    let tape = Tape::open(path)?;
+    let cam = pick_camera(&tape, opts)?;
+    let input = Input::open(&tape, &cam, opts.color_scale)?;
+    let total = tape
+        .topics()
+        .iter()
+        .find(|t| t.topic == input.topics.color)
+        .map_or(0, |t| t.count as usize);
+    let mut gate = Gate::new(opts.subsample)?;
+    let mut slam = Slam::new(cfg);
+    let mut pairer: Pairer<RawMessage, Image> = Pairer::new(opts.pair_tolerance_s);
+    let (mut read, mut fed, mut unpaired) = (0, 0, 0);
+    let mut messages = tape.messages(&[&input.topics.color, &input.topics.depth])?;
+    let mut end = false;
+    while !end && !gate.done() {
+        match messages.next() {
+            Some(m) => {
+                let m = m?;
+                if m.topic == input.topics.depth {
+                    let d = m.decode::<Image>()?;
+                    pairer.push_depth(d.header.stamp.to_secs_f64(), d);
+                } else {
+                    pairer.push_color(input.color_stamp(&m)?, m);
+                }
+            }
+            None => end = true,
+        }
+        while let Some((stamp, color, depth)) = pairer.pop(end) {
+            read += 1;
+            progress(read, total);
+            if gate.done() || !gate.admit(stamp, &slam) {
+                continue;
+            }
+            let Some(depth) = depth else {
+                unpaired += 1;
+                continue;
+            };
+            slam.track(&input.frame(stamp, &color, &depth)?)?;
+            fed += 1;
+        }
+    }
+    Ok(CameraRun {
+        camera: cam,
+        keyframes: output::keyframe_trajectory(&slam),
+        frames: output::frame_trajectory(&slam),
+        tracking: Tracking::of(&slam),
+        frames_read: read,
+        frames_fed: fed,
+        unpaired,
+        width: input.camera.width,
+        height: input.camera.height,
+        intrinsics: Intrinsics {
+            fx: input.camera.fx,
+            fy: input.camera.fy,
+            cx: input.camera.cx,
+            cy: input.camera.cy,
+        },
+        topics: input.topics,
+    })
+}
+
+/// Writes keyframes.tum, frames.tum and tracking.json of `run` into `dir` (created if missing).
+pub fn write_run(dir: &Path, run: &CameraRun) -> Result<()> {
+    output::write_files(dir, &run.keyframes, &run.frames, &run.tracking)
+}
