@@ -1,6 +1,7 @@
 //! Scans per second and peak heap of the filter on the shared logs, with 30 and 100 particles,
 //! on one thread and two. `cargo bench -p calib-slam2d --bench slam_logs [-- LOG...]` where LOG
-//! is a prefix of `mit-csail`, `intel`, `csail-corrected`, `breezyslam`; optional env
+//! is a prefix of `mit-csail`, `intel`, `csail-corrected`, `breezyslam`, `freiburg-101`,
+//! `freiburg-campus`; optional env
 //! `SLAM_BENCH_PARTICLES=30,100` and `SLAM_BENCH_THREADS=1,2`.
 
 use calib_slam2d::{tape, Drift, Slam, SlamConfig, SlamInput};
@@ -45,6 +46,8 @@ fn load(name: &str) -> Option<SlamInput> {
         "intel-corrected" => ("laser/intel-corrected.log.gz", true),
         "csail-corrected" => ("laser/csail-corrected.log.gz", true),
         "breezyslam" => ("laser/breezyslam-exp1.dat", false),
+        "freiburg-101" => ("laser/freiburg-101-corrected.log.gz", true),
+        "freiburg-campus" => ("laser/freiburg-campus-corrected.log.gz", true),
         _ => return None,
     };
     let src = calib_testdata::shared(rel, "slam2d bench")?;
@@ -70,6 +73,8 @@ fn main() {
         "intel-corrected",
         "csail-corrected",
         "breezyslam",
+        "freiburg-101",
+        "freiburg-campus",
     ];
     println!("| log | particles | threads | scans | updates | wall s | CPU s | scans/s | ms/update (wall) | CPU ms/update | peak heap MB |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|");

@@ -128,26 +128,26 @@ impl Slam {
             .map(|(i, p)| {
                 let mut rng = stream(seed, update, i as u64);
                 let predicted = motion.sample(&p.pose, &u, &mut rng);
-                let (matched, score) = matcher.optimize(&p.grid, predicted, &beams);
+                let mut search = matcher.search(&p.grid, &beams);
+                let (matched, score) = search.optimize(predicted);
                 let step = Step {
                     prev: p.pose,
                     odom: u,
-                    grid: &p.grid,
-                    beams: &beams,
                 };
                 let draw = if score > cfg.minimum_score {
-                    proposal::draw(cfg, &matcher, motion, &step, matched, &mut rng)
+                    proposal::draw(cfg, &mut search, motion, &step, matched, &mut rng)
                 } else {
-                    let l = matcher.fit(&p.grid, &predicted, &beams).log_likelihood;
+                    let l = search.fit(&predicted).log_likelihood;
                     proposal::Draw {
                         pose: predicted,
                         log_weight: l,
                     }
                 };
+                let matched_beams = search.fit(&draw.pose).matched;
                 p.pose = draw.pose;
                 p.log_weight += draw.log_weight;
                 p.log_weight_sum += draw.log_weight;
-                (score, matcher.fit(&p.grid, &p.pose, &beams).matched)
+                (score, matched_beams)
             })
             .collect();
         // Resample when the weights have degenerated.

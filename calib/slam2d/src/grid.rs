@@ -227,15 +227,20 @@ impl Grid {
         (self.tx0, self.ty0, self.tw, self.th, self.tiles) = (nx0, ny0, nw, nh, tiles);
     }
 
-    /// Mutable cell; the caller has called `ensure` for it. Copies a shared tile first.
+    /// Mutable tile holding cell `(ix, iy)`; the caller has called `ensure` for it. Copies a
+    /// shared tile first.
     #[inline]
-    fn cell_mut(&mut self, ix: i32, iy: i32) -> &mut Cell {
+    fn tile_mut(&mut self, ix: i32, iy: i32) -> &mut Tile {
         let tx = (ix >> TILE_SHIFT) - self.tx0;
         let ty = (iy >> TILE_SHIFT) - self.ty0;
         let slot = &mut self.tiles[(ty * self.tw + tx) as usize];
-        let tile =
-            Arc::make_mut(slot.get_or_insert_with(|| Arc::new([EMPTY; (TILE * TILE) as usize])));
-        &mut tile[((iy & TILE_MASK) * TILE + (ix & TILE_MASK)) as usize]
+        Arc::make_mut(slot.get_or_insert_with(|| Arc::new([EMPTY; (TILE * TILE) as usize])))
+    }
+
+    /// Mutable cell; the caller has called `ensure` for it. Copies a shared tile first.
+    #[inline]
+    fn cell_mut(&mut self, ix: i32, iy: i32) -> &mut Cell {
+        &mut self.tile_mut(ix, iy)[tile_index(ix, iy)]
     }
 
     /// Integrates a scan taken from laser pose `laser` (in the map frame): every cell a beam
@@ -275,7 +280,8 @@ impl Grid {
         }
     }
 
-    /// Bresenham line from `a` to `b`, excluding `b`: one visit per crossed cell.
+    /// Bresenham line from `a` to `b`, excluding `b`: one visit per crossed cell. The tile is
+    /// looked up (and unshared) once per stretch of the line inside it.
     fn trace_free(&mut self, a: (i32, i32), b: (i32, i32)) {
         let (dx, dy) = ((b.0 - a.0).abs(), -(b.1 - a.1).abs());
         let (sx, sy) = (
@@ -284,15 +290,19 @@ impl Grid {
         );
         let (mut x, mut y, mut err) = (a.0, a.1, dx + dy);
         while (x, y) != b {
-            self.cell_mut(x, y).visits += 1;
-            let e2 = 2 * err;
-            if e2 >= dy {
-                err += dy;
-                x += sx;
-            }
-            if e2 <= dx {
-                err += dx;
-                y += sy;
+            let tile_id = (x >> TILE_SHIFT, y >> TILE_SHIFT);
+            let tile = self.tile_mut(x, y);
+            while (x, y) != b && (x >> TILE_SHIFT, y >> TILE_SHIFT) == tile_id {
+                tile[tile_index(x, y)].visits += 1;
+                let e2 = 2 * err;
+                if e2 >= dy {
+                    err += dy;
+                    x += sx;
+                }
+                if e2 <= dx {
+                    err += dx;
+                    y += sy;
+                }
             }
         }
     }

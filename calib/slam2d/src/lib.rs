@@ -11,6 +11,7 @@ mod config;
 mod diagnostics;
 mod drift;
 mod error;
+mod fastexp;
 mod filter;
 pub mod grid;
 mod input;
@@ -22,6 +23,7 @@ mod proposal;
 pub mod resample;
 pub mod tape;
 mod trajectory;
+mod window;
 
 pub use beams::{Beams, Ray};
 pub use config::SlamConfig;

@@ -2,9 +2,14 @@
 //! hit of the nearest wall cell within `kernel_size` cells (a wall cell counts only when the
 //! cell one step back along the beam is not a wall, so a beam can't match the far side of a
 //! wall); the pose is improved by hill climbing with steps halved `iterations` times.
+//!
+//! A [`Search`] (one particle's grid and one scan) remembers the windows it searched
+//! (`window.rs`), so the hill climber's many nearby poses mostly cost a table lookup per beam.
 
 use crate::beams::Beams;
-use crate::grid::{in_tile, tile_index, Cell, Grid, TILE};
+use crate::fastexp::ExpNeg;
+use crate::grid::{in_tile, tile_index, Grid, TILE};
+use crate::window::{nearest, pack, walls_around, Mean, WindowTable, WALLS};
 use crate::SlamConfig;
 use calib_geom::Pose2;
 
@@ -19,70 +24,29 @@ pub struct Fit {
     pub matched: usize,
 }
 
-/// Scan matching against one particle's grid.
+/// Scan matching settings for a laser at a mount on the robot.
 pub struct Matcher<'a> {
     cfg: &'a SlamConfig,
     mount: Pose2,
 }
 
-/// The search settings of [`nearest_wall`].
-#[derive(Clone, Copy)]
-struct Window {
-    /// Half-width in cells.
-    k: i32,
-    /// Wall threshold on hits/visits.
-    th: f64,
-    /// Distance to the line through the two nearest means instead of to the nearest.
-    point_to_line: bool,
+/// One particle's grid and one scan, with the windows searched so far remembered.
+pub struct Search<'a> {
+    matcher: &'a Matcher<'a>,
+    grid: &'a Grid,
+    beams: &'a Beams,
+    table: WindowTable,
+    /// Room for a whole window's walls.
+    scratch: Vec<Mean>,
+    /// Fixed-point step of the remembered means, metres.
+    step: f64,
+    exp: ExpNeg,
 }
 
-/// Squared distance from the endpoint `hit` (in cell `ih`) to the mean of the nearest wall cell
-/// within `w.k` cells whose neighbour at `off` (towards the laser) is not a wall; `cell(dx, dy)`
-/// reads the cell at `ih + (dx, dy)`.
-#[inline(always)]
-fn nearest_wall<'g>(
-    grid: &Grid,
-    w: Window,
-    ih: (i32, i32),
-    off: (i32, i32),
-    hit: (f64, f64),
-    cell: impl Fn(i32, i32) -> Option<&'g Cell>,
-) -> f64 {
-    let Window {
-        k,
-        th,
-        point_to_line,
-    } = w;
-    // Nearest and second-nearest wall means.
-    let (mut d1, mut d2) = (f64::INFINITY, f64::INFINITY);
-    let (mut m1, mut m2) = ((0.0, 0.0), (0.0, 0.0));
-    for dy in -k..=k {
-        for dx in -k..=k {
-            let Some(c) = cell(dx, dy) else { continue };
-            if !c.is_wall(th) || cell(dx + off.0, dy + off.1).is_some_and(|fc| fc.is_not_free(th)) {
-                continue;
-            }
-            let m = grid.mean(ih.0 + dx, ih.1 + dy, c);
-            let d = (hit.0 - m.0).powi(2) + (hit.1 - m.1).powi(2);
-            if d < d1 {
-                (d2, m2) = (d1, m1);
-                (d1, m1) = (d, m);
-            } else if d < d2 {
-                (d2, m2) = (d, m);
-            }
-        }
+impl Drop for Search<'_> {
+    fn drop(&mut self) {
+        std::mem::take(&mut self.table).give_back();
     }
-    if point_to_line && d2.is_finite() {
-        // Distance to the wall line through the two nearest means, when they are a cell apart.
-        let (ux, uy) = (m2.0 - m1.0, m2.1 - m1.1);
-        let len2 = ux * ux + uy * uy;
-        if len2 > 0.25 * grid.delta() * grid.delta() {
-            let (px, py) = (hit.0 - m1.0, hit.1 - m1.1);
-            let cross = ux * py - uy * px;
-            return d1.min(cross * cross / len2);
-        }
-    }
-    d1
 }
 
 impl<'a> Matcher<'a> {
@@ -91,75 +55,104 @@ impl<'a> Matcher<'a> {
         Self { cfg, mount }
     }
 
+    /// A search of `beams` against `grid` (one particle, one filter update).
+    pub fn search(&'a self, grid: &'a Grid, beams: &'a Beams) -> Search<'a> {
+        let k = self.cfg.kernel_size;
+        let side = 2 * k as usize + 1;
+        Search {
+            matcher: self,
+            grid,
+            beams,
+            table: WindowTable::take(),
+            scratch: vec![[0, 0]; side * side],
+            step: (k as f64 + 0.5) * grid.delta() / 30_000.0,
+            exp: ExpNeg::default(),
+        }
+    }
+}
+
+impl Search<'_> {
+    /// Squared distance from `hit` to the wall its window finds (free side at `free`),
+    /// infinite when it finds none; searches the window or recalls it.
+    #[inline(always)]
+    fn beam(&mut self, hit: (f64, f64), free: (f64, f64)) -> f64 {
+        let (grid, cfg) = (self.grid, self.matcher.cfg);
+        let ih = grid.to_cell(hit.0, hit.1);
+        let iff = grid.to_cell(free.0, free.1);
+        let off = (iff.0 - ih.0, iff.1 - ih.1);
+        let (cx, cy) = grid.centre(ih.0, ih.1);
+        let inv = 1.0 / self.step;
+        let rel = (((hit.0 - cx) * inv) as f32, ((hit.1 - cy) * inv) as f32);
+        let delta_q = (grid.delta() * inv) as f32;
+        let key = pack(ih, off);
+        let step2 = self.step * self.step;
+        if let Some(means) = self.table.get(key) {
+            return nearest(rel, means, cfg.point_to_line, delta_q) as f64 * step2;
+        }
+        let out = &mut self.scratch;
+        let (k, th) = (cfg.kernel_size, cfg.occ_threshold);
+        let (delta, step) = (grid.delta() as f32, self.step as f32);
+        let (lx, ly) = in_tile(ih.0, ih.1);
+        let margin = k + 1;
+        let n = if lx >= margin && ly >= margin && lx < TILE - margin && ly < TILE - margin {
+            // The whole window and its free-side cells lie in one tile: index it directly.
+            match grid.tile_of(ih.0, ih.1) {
+                Some(tile) => {
+                    let base = tile_index(ih.0, ih.1) as i32;
+                    let at = |dx: i32, dy: i32| Some(&tile[(base + dy * TILE + dx) as usize]);
+                    walls_around(delta, step, k, th, off, at, out)
+                }
+                None => 0,
+            }
+        } else {
+            let at = |dx: i32, dy: i32| grid.cell(ih.0 + dx, ih.1 + dy);
+            walls_around(delta, step, k, th, off, at, out)
+        };
+        if n <= WALLS {
+            self.table.put(key, &out[..n]);
+        }
+        nearest(rel, &out[..n], cfg.point_to_line, delta_q) as f64 * step2
+    }
+
     /// Squared distance of each hit beam to its wall (`None` when it finds none), robot at `pose`.
     #[inline]
-    fn for_each_beam(
-        &self,
-        grid: &Grid,
-        pose: &Pose2,
-        beams: &Beams,
-        mut f: impl FnMut(Option<f64>),
-    ) {
-        let lp = pose.compose(&self.mount);
+    fn for_each_beam(&mut self, pose: &Pose2, mut f: impl FnMut(Option<f64>)) {
+        let lp = pose.compose(&self.matcher.mount);
         let (s, c) = lp.theta.sin_cos();
-        let k = self.cfg.kernel_size;
-        let window = Window {
-            k,
-            th: self.cfg.occ_threshold,
-            point_to_line: self.cfg.point_to_line,
-        };
+        let beams = self.beams;
         for (h, fr) in beams.hits.iter().zip(&beams.frees) {
-            let (hx, hy) = (lp.x + c * h[0] - s * h[1], lp.y + s * h[0] + c * h[1]);
-            let (fx, fy) = (lp.x + c * fr[0] - s * fr[1], lp.y + s * fr[0] + c * fr[1]);
-            let ih = grid.to_cell(hx, hy);
-            let iff = grid.to_cell(fx, fy);
-            let off = (iff.0 - ih.0, iff.1 - ih.1);
-            let (lx, ly) = in_tile(ih.0, ih.1);
-            let margin = k + 1;
-            let best = if lx >= margin && ly >= margin && lx < TILE - margin && ly < TILE - margin {
-                // The whole window and its free-side cells lie in one tile: index it directly.
-                match grid.tile_of(ih.0, ih.1) {
-                    Some(tile) => {
-                        let base = tile_index(ih.0, ih.1) as i32;
-                        nearest_wall(grid, window, ih, off, (hx, hy), |dx, dy| {
-                            Some(&tile[(base + dy * TILE + dx) as usize])
-                        })
-                    }
-                    None => f64::INFINITY,
-                }
-            } else {
-                nearest_wall(grid, window, ih, off, (hx, hy), |dx, dy| {
-                    grid.cell(ih.0 + dx, ih.1 + dy)
-                })
-            };
-            f(best.is_finite().then_some(best));
+            let hit = (lp.x + c * h[0] - s * h[1], lp.y + s * h[0] + c * h[1]);
+            let free = (lp.x + c * fr[0] - s * fr[1], lp.y + s * fr[0] + c * fr[1]);
+            let d2 = self.beam(hit, free);
+            f(d2.is_finite().then_some(d2));
         }
     }
 
     /// The match score alone (what the hill climber maximises).
-    pub fn score(&self, grid: &Grid, pose: &Pose2, beams: &Beams) -> f64 {
-        let mut s = 0.0;
-        let inv = 1.0 / self.cfg.sigma;
-        self.for_each_beam(grid, pose, beams, |d2| {
+    pub fn score(&mut self, pose: &Pose2) -> f64 {
+        let (mut s, exp) = (0.0, self.exp);
+        let inv = 1.0 / self.matcher.cfg.sigma;
+        self.for_each_beam(pose, |d2| {
             if let Some(d2) = d2 {
-                s += (-inv * d2).exp();
+                s += exp.eval(-inv * d2);
             }
         });
         s
     }
 
     /// Score and log-likelihood together.
-    pub fn fit(&self, grid: &Grid, pose: &Pose2, beams: &Beams) -> Fit {
-        let (inv_s, inv_l) = (1.0 / self.cfg.sigma, 1.0 / self.cfg.lsigma);
-        let no_hit = -0.5 * inv_l;
+    pub fn fit(&mut self, pose: &Pose2) -> Fit {
+        let cfg = self.matcher.cfg;
+        let (inv_s, inv_l) = (1.0 / cfg.sigma, 1.0 / cfg.lsigma);
+        let (no_hit, exp) = (-0.5 * inv_l, self.exp);
         let mut fit = Fit {
             score: 0.0,
             log_likelihood: 0.0,
             matched: 0,
         };
-        self.for_each_beam(grid, pose, beams, |d2| match d2 {
+        self.for_each_beam(pose, |d2| match d2 {
             Some(d2) => {
-                fit.score += (-inv_s * d2).exp();
+                fit.score += exp.eval(-inv_s * d2);
                 fit.log_likelihood -= inv_l * d2;
                 fit.matched += 1;
             }
@@ -171,10 +164,11 @@ impl<'a> Matcher<'a> {
     /// Hill climbing from `init`: try ±lstep in x and y and ±astep in heading, move to the best
     /// improvement; when none improves, halve the steps; stop after `iterations` halvings without
     /// improvement. Returns the best pose and its score.
-    pub fn optimize(&self, grid: &Grid, init: Pose2, beams: &Beams) -> (Pose2, f64) {
+    pub fn optimize(&mut self, init: Pose2) -> (Pose2, f64) {
+        let cfg = self.matcher.cfg;
         let mut current = init;
-        let mut current_score = self.score(grid, &current, beams);
-        let (mut ldelta, mut adelta) = (self.cfg.lstep, self.cfg.astep);
+        let mut current_score = self.score(&current);
+        let (mut ldelta, mut adelta) = (cfg.lstep, cfg.astep);
         let mut best_score = f64::NEG_INFINITY;
         let mut refinements = 0;
         // The move that undoes the last accepted one can't improve (moves are accepted only on
@@ -206,7 +200,7 @@ impl<'a> Matcher<'a> {
                     current.y + step.1,
                     current.theta + step.2,
                 );
-                let s = self.score(grid, &p, beams);
+                let s = self.score(&p);
                 if s > current_score {
                     current_score = s;
                     best_local = Some((m, p));
@@ -216,10 +210,80 @@ impl<'a> Matcher<'a> {
                 current = p;
                 undo = Some(m ^ 1);
             }
-            if !(current_score > best_score || refinements < self.cfg.iterations) {
+            if !(current_score > best_score || refinements < cfg.iterations) {
                 break;
             }
         }
         (current, best_score)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::beams::Ray;
+
+    /// A room of 181 beams seen from the origin, and its map from there.
+    fn room() -> (Grid, Beams, SlamConfig) {
+        let cfg = SlamConfig::default();
+        let ray = |b: usize| {
+            let a = -std::f64::consts::FRAC_PI_2 + (b as f64).to_radians();
+            let (c, s) = (a.cos(), a.sin());
+            // Walls at x = 4 and y = ±3, a pillar edge at x = 2.5 for a few beams.
+            let r = [4.0 / c.abs().max(1e-9), 3.0 / s.abs().max(1e-9)]
+                .into_iter()
+                .fold(f64::INFINITY, f64::min);
+            let r = if (60..70).contains(&b) { 2.5 / c } else { r };
+            Ray {
+                dir: [c, s],
+                range: r,
+                hit: true,
+            }
+        };
+        let all: Vec<Ray> = (0..181).map(ray).collect();
+        let mut grid = Grid::new(cfg.delta);
+        let beams = Beams {
+            all: all.clone(),
+            ..Default::default()
+        };
+        grid.integrate(&Pose2::default(), &beams);
+        let scan = Beams {
+            hits: all
+                .iter()
+                .map(|r| [r.dir[0] * r.range, r.dir[1] * r.range])
+                .collect(),
+            frees: all
+                .iter()
+                .map(|r| {
+                    [
+                        r.dir[0] * (r.range - cfg.delta),
+                        r.dir[1] * (r.range - cfg.delta),
+                    ]
+                })
+                .collect(),
+            all,
+        };
+        (grid, scan, cfg)
+    }
+
+    #[test]
+    fn remembered_windows_give_the_numbers_of_a_fresh_search() {
+        let (grid, beams, mut cfg) = room();
+        for point_to_line in [false, true] {
+            cfg.point_to_line = point_to_line;
+            let m = Matcher::new(&cfg, Pose2::default());
+            let mut reused = m.search(&grid, &beams);
+            for i in 0..200 {
+                let f = i as f64;
+                let p = Pose2::new(
+                    0.004 * (f * 0.7).sin(),
+                    0.003 * f.cos(),
+                    0.002 * (f * 1.3).sin(),
+                );
+                let fresh = m.search(&grid, &beams).fit(&p);
+                assert_eq!(reused.fit(&p), fresh, "pose {i}");
+                assert!(fresh.matched > 100, "{}", fresh.matched);
+            }
+        }
     }
 }

@@ -2,9 +2,7 @@
 //! likelihood × motion prior on a small star of poses (the match and steps along x, y, θ), fit a Gaussian to it, draw the new pose
 //! from that Gaussian and weight the particle by the set's total mass η.
 
-use crate::beams::Beams;
-use crate::grid::Grid;
-use crate::matcher::Matcher;
+use crate::matcher::Search;
 use crate::motion::MotionModel;
 use crate::SlamConfig;
 use calib_geom::Pose2;
@@ -21,23 +19,19 @@ pub struct Draw {
     pub log_weight: f64,
 }
 
-/// Everything the proposal needs about one particle's step.
-pub struct Step<'a> {
+/// The particle's step: where it was and what odometry said it did.
+pub struct Step {
     /// Pose before the step.
     pub prev: Pose2,
     /// Odometry step in the previous pose's frame.
     pub odom: Pose2,
-    /// The particle's grid.
-    pub grid: &'a Grid,
-    /// The scan.
-    pub beams: &'a Beams,
 }
 
 /// Draws around `matched` (see the module doc). With `proposal_half_width = 0` it returns the
 /// match itself weighted by its likelihood, as GMapping's code does.
 pub fn draw(
     cfg: &SlamConfig,
-    matcher: &Matcher,
+    search: &mut Search,
     motion: &MotionModel,
     step: &Step,
     matched: Pose2,
@@ -45,7 +39,7 @@ pub fn draw(
 ) -> Draw {
     let h = cfg.proposal_half_width;
     if h == 0 {
-        let l = matcher.fit(step.grid, &matched, step.beams).log_likelihood;
+        let l = search.fit(&matched).log_likelihood;
         return Draw {
             pose: matched,
             log_weight: l,
@@ -69,8 +63,7 @@ pub fn draw(
         .iter()
         .map(|o| {
             let x = Pose2::new(matched.x + o.x, matched.y + o.y, matched.theta + o.z);
-            matcher.fit(step.grid, &x, step.beams).log_likelihood
-                + motion.log_density(&step.prev, &step.odom, &x)
+            search.fit(&x).log_likelihood + motion.log_density(&step.prev, &step.odom, &x)
         })
         .collect();
     let max = logs.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
