@@ -4,7 +4,10 @@
 //!   message. `ODOM` lines become `/odom` instead when the log's odometry is raw and it has them.
 //! - A log written by a SLAM system (it has `NEFF` lines, like the Radish "corrected" logs)
 //!   carries corrected poses: they also go to `/ground_truth/base_pose` as the reference.
-//! - `FLASER` covers 180° from −90°: 1° steps for 180/181 beams, 0.5° for 360/361.
+//! - `FLASER` lines carry no angles: they follow CARMEN's reader (`carmen_laser_guess_fov`,
+//!   `carmen_laser_guess_angle_increment`), see [`flaser_angles`]. Beam `i` is at
+//!   `−90° + i·step`; 180 and 360 beams are the 181/361 of a SICK with the last beam dropped
+//!   (so they end at +89° / +89.5°, not centred: no half-beam offset).
 //! - Stamps are the IPC timestamps; when those do not increase (some logs round them to six
 //!   digits, or zero them), the logger timestamps, else stamps synthesized at
 //!   [`CarmenOptions::synth_rate_hz`] — the report says which.
@@ -279,18 +282,33 @@ fn ranges(f: &[&str], from: usize, n: usize) -> Result<Vec<f32>, String> {
         .collect()
 }
 
+/// First beam angle and step of a `FLASER` line of `n` beams, as CARMEN's log reader guesses
+/// them: 1° for 180/181 beams, 0.5° for 360/361, 0.25° for 400/401, else 180° over `n − 1`
+/// steps; the first beam at −90°, except the 100° field of the 0.25° mode, which is centred
+/// (CARMEN's reader also starts it at −90°, which would put it all on one side).
+pub fn flaser_angles(n: usize) -> (f64, f64) {
+    let step = match n {
+        180 | 181 => PI / 180.0,
+        360 | 361 => PI / 360.0,
+        400 | 401 => PI / 720.0,
+        _ => PI / (n.max(2) - 1) as f64,
+    };
+    let start = if matches!(n, 400 | 401) {
+        -50f64.to_radians()
+    } else {
+        -PI / 2.0
+    };
+    (start, step)
+}
+
 fn flaser(f: &[&str], line: usize) -> Result<Laser, String> {
     let n: usize = field(f, 1, "num_readings")?;
-    let increment = if n % 2 == 1 {
-        PI / (n.max(2) - 1) as f64
-    } else {
-        PI / n.max(1) as f64
-    };
+    let (angle_min, increment) = flaser_angles(n);
     let p = 2 + n;
     Ok(Laser {
         line,
         ranges: ranges(f, 2, n)?,
-        angle_min: -PI / 2.0,
+        angle_min,
         increment,
         laser_pose: pose_at(f, p, "pose")?,
         odom: pose_at(f, p + 3, "odom")?,
@@ -336,4 +354,34 @@ fn odom(f: &[&str], line: usize) -> Result<Odom, String> {
             field(f, 9, "logger_timestamp")?,
         ],
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::flaser_angles;
+
+    fn degrees(n: usize) -> (f64, f64) {
+        let (start, step) = flaser_angles(n);
+        (
+            start.to_degrees(),
+            (start + (n - 1) as f64 * step).to_degrees(),
+        )
+    }
+
+    #[test]
+    fn flaser_beams_follow_carmens_reader() {
+        let close =
+            |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() < 1e-9 && (a.1 - b.1).abs() < 1e-9;
+        // A SICK's 181 / 361 beams over 180°, or those with the last one dropped.
+        assert!(close(degrees(181), (-90.0, 90.0)));
+        assert!(close(degrees(180), (-90.0, 89.0)));
+        assert!(close(degrees(361), (-90.0, 90.0)));
+        assert!(close(degrees(360), (-90.0, 89.5)));
+        // The 100° mode at 0.25°, centred.
+        assert!(close(degrees(401), (-50.0, 50.0)));
+        assert!(close(degrees(400), (-50.0, 49.75)));
+        // Anything else: 180° over n - 1 steps.
+        assert!(close(degrees(91), (-90.0, 90.0)));
+        assert!(close(degrees(90), (-90.0, 90.0)));
+    }
 }
