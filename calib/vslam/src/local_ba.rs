@@ -7,7 +7,7 @@
 
 use crate::keyframe::KfId;
 use crate::map::{Map, PointId};
-use crate::pose_opt::{huber_weight, skew, Camera, Observation, CHI2_MONO, CHI2_STEREO};
+use crate::pose_opt::{huber_weight, skew, unit, Camera, Observation, CHI2_MONO, CHI2_STEREO};
 use calib_geom::{se3_exp, Pose3};
 use nalgebra::{
     DMatrix, DVector, Matrix3, Matrix3x6, Matrix6, Matrix6x3, Point3, Vector3, Vector6,
@@ -234,7 +234,7 @@ fn levenberg_marquardt(p: &mut Problem, iterations: usize, robust: bool) {
         };
         let (old_poses, old_points) = (p.poses.clone(), p.points.clone());
         for (t, d) in p.poses.iter_mut().zip(&dc) {
-            *t = se3_exp(d) * *t;
+            *t = unit(se3_exp(d) * *t);
         }
         for (x, d) in p.points.iter_mut().zip(&dp) {
             *x += d;

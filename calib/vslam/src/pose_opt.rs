@@ -151,12 +151,18 @@ fn gauss_newton(
         else {
             break;
         };
-        t = se3_exp(&dx) * t;
+        t = unit(se3_exp(&dx) * t);
         if dx.norm() < 1e-10 {
             break;
         }
     }
     t
+}
+
+/// `p` with its rotation quaternion renormalized (composition rounding must not accumulate).
+pub fn unit(mut p: Pose3) -> Pose3 {
+    p.rotation.renormalize();
+    p
 }
 
 /// The cross-product matrix `[v]×`.

@@ -6,6 +6,7 @@ use crate::keyframe::KfId;
 use crate::local_mapping::{self, MappingConfig};
 use crate::map::Map;
 use crate::output::LoopRecord;
+use crate::pose_opt::unit;
 use crate::tracking::{self, Current, LastFrame, TrackingConfig};
 use crate::Result;
 use calib_geom::Pose3;
@@ -261,10 +262,15 @@ impl Slam {
             return;
         }
         self.lost = false;
-        self.velocity = self.last.as_ref().map(|l| cur.t_cw * l.t_cw.inverse());
+        // Renormalized: the motion model feeds each pose into the next, so rounding in the
+        // quaternion's norm would otherwise grow ~2.4× per frame (a scaled "rotation" by frame 40).
+        self.velocity = self
+            .last
+            .as_ref()
+            .map(|l| unit(cur.t_cw * l.t_cw.inverse()));
         self.last = Some(LastFrame {
             frame: cur.frame,
-            t_cw: cur.t_cw,
+            t_cw: unit(cur.t_cw),
             points: cur.points,
         });
     }

@@ -105,13 +105,10 @@ pub fn intrinsics_of(info: &CameraInfo, topic: &str) -> Result<Intrinsics> {
             ))
         }
     };
-    let k = Intrinsics {
+    Ok(Intrinsics {
         dist,
         ..Intrinsics::pinhole(info.width, info.height, fx, fy, cx, cy)
-    };
-    k.validate("camera_info")
-        .map_err(|e| topic_err(topic, e.to_string()))?;
-    Ok(k)
+    })
 }
 
 /// The frame of a `CameraInfo`, or `fallback` when its header has none.

@@ -6,7 +6,7 @@ use crate::keyframe::KfId;
 use crate::map::{Map, MapPoint, PointId};
 use crate::matcher::{match_brute_force, search_by_projection, Projected, TH_HIGH};
 use crate::pnp::{pnp_ransac, PnpConfig};
-use crate::pose_opt::{optimize_pose, Camera, Observation};
+use crate::pose_opt::{optimize_pose, unit, Camera, Observation};
 use crate::Result;
 use calib_geom::Pose3;
 use nalgebra::Point3;
@@ -183,7 +183,7 @@ pub fn track_with_motion_model(
     map: &Map,
     cfg: &TrackingConfig,
 ) -> bool {
-    cur.t_cw = velocity * last.t_cw;
+    cur.t_cw = unit(velocity * last.t_cw);
     let t_wl = last.t_cw.inverse();
     let mut proj = Vec::new();
     let mut src: Vec<(Option<PointId>, Point3<f64>)> = Vec::new();
