@@ -33,6 +33,8 @@ enum Command {
     Register(cmd::register::Args),
     /// A camera's mount from a robot trajectory and a camera trajectory (TUM files).
     Align(cmd::align::Args),
+    /// Every camera's mount from a tape: passes 1 (laser and visual SLAM) and 2 (the aligner).
+    Calibrate(cmd::calibrate::Args),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -46,5 +48,6 @@ fn main() -> anyhow::Result<()> {
         Command::Eval(a) => cmd::eval::run(a),
         Command::Register(a) => cmd::register::run(a),
         Command::Align(a) => cmd::align::run(a),
+        Command::Calibrate(a) => cmd::calibrate::run(a),
     }
 }

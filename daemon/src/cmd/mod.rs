@@ -1,6 +1,7 @@
 //! One module per `calibctl` subcommand.
 
 pub mod align;
+pub mod calibrate;
 pub mod eval;
 pub mod export;
 pub mod import;

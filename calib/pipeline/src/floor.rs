@@ -1,0 +1,183 @@
+//! Floor points for the aligner's height, roll and pitch: raw depth frames sampled over the
+//! drive, back-projected with the tape's registration (depth CameraInfo, `/tf_static`
+//! depth → color) into the color optical frame, and the points of the lowest surface kept.
+//! The camera is rigid on a robot driving on the floor, so the floor is one plane in the camera
+//! frame for every frame.
+
+use calib_register::{DepthColorModel, DepthImage, Registration};
+use calib_tape::msg::Image;
+use calib_tape::{topics, Tape};
+use calib_vslam::tape_camera::{first_info, intrinsics_of};
+use nalgebra::Vector3;
+
+use crate::rig::CameraFrames;
+use crate::{FloorPass, PipelineError, Result};
+
+/// Height bins of the surface search, metres.
+const BIN_M: f64 = 0.02;
+
+/// The floor points of one camera and what was sampled to find them.
+#[derive(Debug, Clone, Default)]
+pub struct FloorPoints {
+    /// Points of the lowest surface, color optical frame, metres.
+    pub points: Vec<Vector3<f64>>,
+    /// Depth frames sampled.
+    pub frames: usize,
+    /// Points back-projected from them (after the pixel step and range limit).
+    pub sampled: usize,
+}
+
+/// Samples `cfg.frames` depth frames of camera `cam` and keeps the points of the lowest surface.
+pub fn floor_points(tape: &Tape, cam: &CameraFrames, cfg: &FloorPass) -> Result<FloorPoints> {
+    let err = |msg: String| PipelineError::Floor {
+        camera: cam.name.clone(),
+        msg,
+    };
+    let registration = registration(tape, cam).map_err(err)?;
+    let topic = topics::depth_image(&cam.name);
+    let count = tape
+        .topics()
+        .iter()
+        .find(|t| t.topic == topic)
+        .map_or(0, |t| t.count as usize);
+    if count == 0 {
+        return Err(err(format!("no {topic} messages")));
+    }
+    let every = (count / cfg.frames).max(1);
+    let messages = tape
+        .messages(&[&topic])
+        .map_err(|e| PipelineError::tape(tape.path(), e))?;
+    let mut sampled = Vec::new();
+    let mut frames = 0;
+    for m in messages.step_by(every).take(cfg.frames) {
+        let img: Image = m
+            .and_then(|m| m.decode())
+            .map_err(|e| PipelineError::tape(tape.path(), e))?;
+        let depth = DepthImage::from_ros(
+            img.width,
+            img.height,
+            &img.encoding,
+            img.is_bigendian != 0,
+            img.step,
+            &img.data,
+        )
+        .map_err(|e| err(e.to_string()))?;
+        sampled.extend(back_project(&registration, &depth, cam, cfg).map_err(err)?);
+        frames += 1;
+    }
+    let points = lowest_surface(&sampled, &cam.nominal_up_optical(), cfg);
+    Ok(FloorPoints {
+        points: thin(points, cfg.max_points),
+        frames,
+        sampled: sampled.len(),
+    })
+}
+
+/// The depth → color model of the camera from its two CameraInfos and `/tf_static`.
+fn registration(tape: &Tape, cam: &CameraFrames) -> Result<Registration, String> {
+    let info = |topic: String| {
+        first_info(tape, &topic)
+            .and_then(|ci| intrinsics_of(&ci, &topic))
+            .map_err(|e| e.to_string())
+    };
+    let depth = info(topics::depth_info(&cam.name))?;
+    let color = info(topics::color_info(&cam.name))?;
+    let model =
+        DepthColorModel::new(depth, color, cam.color_from_depth).map_err(|e| e.to_string())?;
+    Registration::new(model).map_err(|e| e.to_string())
+}
+
+/// Every `pixel_step`-th pixel of a depth frame in the color optical frame, within range.
+fn back_project(
+    reg: &Registration,
+    depth: &DepthImage,
+    cam: &CameraFrames,
+    cfg: &FloorPass,
+) -> Result<Vec<Vector3<f64>>, String> {
+    let cloud = reg
+        .cloud(depth, &cam.color_from_depth)
+        .map_err(|e| e.to_string())?;
+    let (w, step) = (depth.width, cfg.pixel_step);
+    Ok(cloud
+        .points
+        .iter()
+        .zip(&cloud.pixels)
+        .filter(|(_, &i)| (i % w) % step == 0 && (i / w) % step == 0)
+        .map(|(p, _)| Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+        .filter(|p| p.norm() <= cfg.max_range_m)
+        .collect())
+}
+
+/// The points of the lowest well-supported surface along `up`: heights below the camera are
+/// binned, the lowest bin holding `min_bin_share` of the points is the floor, and the points
+/// from `band_m` above it down to one bin below it are kept.
+pub fn lowest_surface(
+    points: &[Vector3<f64>],
+    up: &Vector3<f64>,
+    cfg: &FloorPass,
+) -> Vec<Vector3<f64>> {
+    let below: Vec<f64> = points.iter().map(|p| -up.dot(p)).collect();
+    let Some(max) = below.iter().copied().reduce(f64::max) else {
+        return Vec::new();
+    };
+    let bin = |h: f64| ((max - h) / BIN_M) as usize;
+    let mut counts = vec![0usize; bin(below.iter().copied().fold(max, f64::min)) + 1];
+    for &h in &below {
+        counts[bin(h)] += 1;
+    }
+    let need = (cfg.min_bin_share * points.len() as f64).max(1.0) as usize;
+    let Some(floor_bin) = counts.iter().position(|&c| c >= need) else {
+        return Vec::new();
+    };
+    let floor = max - (floor_bin as f64 + 0.5) * BIN_M;
+    points
+        .iter()
+        .zip(&below)
+        .filter(|(_, &h)| h >= floor - cfg.band_m && h <= floor + 2.0 * BIN_M)
+        .map(|(p, _)| *p)
+        .collect()
+}
+
+/// At most `max` of `points`, evenly spaced.
+fn thin(points: Vec<Vector3<f64>>, max: usize) -> Vec<Vector3<f64>> {
+    if points.len() <= max {
+        return points;
+    }
+    let step = points.len() as f64 / max as f64;
+    (0..max)
+        .map(|i| points[(i as f64 * step) as usize])
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keeps_the_floor_and_not_the_table_or_the_stray_points_below() {
+        // Camera 1.2 m above the floor, optical y down; a table top 0.45 m below the camera.
+        let up = Vector3::new(0.0, -1.0, 0.0);
+        let mut pts = Vec::new();
+        for i in 0..2000 {
+            let (x, z) = ((i % 40) as f64 * 0.05 - 1.0, 1.0 + (i / 40) as f64 * 0.05);
+            pts.push(Vector3::new(x, 1.2 + 0.002 * ((i % 7) as f64 - 3.0), z));
+            pts.push(Vector3::new(x, 0.45, z));
+        }
+        // Flying pixels under the floor, too few to be a surface.
+        pts.extend((0..10).map(|i| Vector3::new(0.0, 1.5 + i as f64 * 0.01, 2.0)));
+        let floor = lowest_surface(&pts, &up, &FloorPass::default());
+        assert_eq!(floor.len(), 2000);
+        assert!(floor.iter().all(|p| (p.y - 1.2).abs() < 0.01));
+        assert!(lowest_surface(&[], &up, &FloorPass::default()).is_empty());
+    }
+
+    #[test]
+    fn thinning_keeps_the_spread() {
+        let pts: Vec<Vector3<f64>> = (0..1000)
+            .map(|i| Vector3::new(i as f64, 0.0, 0.0))
+            .collect();
+        let t = thin(pts, 10);
+        assert_eq!(t.len(), 10);
+        assert_eq!((t[0].x, t[9].x), (0.0, 900.0));
+    }
+}

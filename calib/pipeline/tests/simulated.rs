@@ -1,0 +1,85 @@
+//! The pipeline end to end on simulated drives through the real passes: the mounts against the
+//! simulator's truth, and degenerate drives refused with the reason.
+
+mod common;
+
+use calib_align::Verdict;
+use calib_pipeline::{calibrate, CalibrateConfig, Silent};
+
+/// One lap of the thesis figure eight (≈ 50 s, both turn directions), quarter-scale Kinect color.
+const ONE_LAP: &str = "extends = \"thesis\"\nname = \"one_lap\"\n[route]\nlaps = 1\n";
+
+#[test]
+fn one_lap_of_the_thesis_drive_against_the_truth() {
+    let tape = common::drive("pipeline_one_lap", ONE_LAP, 2, 0.25);
+    let cal = calibrate(&tape, &CalibrateConfig::default(), &Silent).expect("calibrate");
+    let out = calib_testdata::scratch("pipeline_one_lap").join("out");
+    cal.write(&out).expect("write");
+    for f in [
+        "extrinsics.json",
+        "extrinsics.yaml",
+        "extrinsics.urdf.xacro",
+        "report.json",
+        "slam2d/trajectory.tum",
+        "vslam/xtion/frames.tum",
+        "vslam/kinect2/frames.tum",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let errors = cal
+        .extrinsics
+        .ground_truth_error
+        .as_ref()
+        .expect("truth on a simulated tape");
+    eprintln!("{}", cal.extrinsics.to_json());
+    for (name, c) in &cal.extrinsics.cameras {
+        let e = &errors[name];
+        eprintln!("{name}: {:?} error {e:?}", c.verdict);
+        assert_ne!(c.verdict, Verdict::Refused, "{name}: {}", c.reason);
+        let xy = e.xyz_m[0].unwrap().hypot(e.xyz_m[1].unwrap());
+        let yaw = e.rpy_deg[2].unwrap().abs();
+        let dt = e.time_offset_s.unwrap().abs();
+        assert!(xy < XY_BOUND_M, "{name}: x/y error {xy} m");
+        assert!(yaw < YAW_BOUND_DEG, "{name}: yaw error {yaw}°");
+        assert!(dt < DT_BOUND_S, "{name}: time offset error {dt} s");
+    }
+    // The Xtion looks at the floor: its height comes from there, not from /tf_static.
+    let xtion = &cal.extrinsics.cameras["xtion"];
+    assert_eq!(xtion.height_source, calib_align::HeightSource::Floor);
+    let e = &errors["xtion"];
+    assert!(
+        e.xyz_m[2].unwrap().abs() < Z_BOUND_M,
+        "xtion height error {:?}",
+        e.xyz_m[2]
+    );
+    assert!(
+        e.rpy_deg[0].unwrap().abs() < RP_BOUND_DEG && e.rpy_deg[1].unwrap().abs() < RP_BOUND_DEG,
+        "xtion roll/pitch {:?}",
+        e.rpy_deg
+    );
+}
+
+/// Bounds measured on this drive (docs/benchmarks.md), with margin.
+const XY_BOUND_M: f64 = 0.05;
+const YAW_BOUND_DEG: f64 = 1.0;
+const DT_BOUND_S: f64 = 0.02;
+const Z_BOUND_M: f64 = 0.02;
+const RP_BOUND_DEG: f64 = 0.5;
+
+#[test]
+fn straight_and_spin_drives_are_refused_with_the_reason() {
+    let cfg = CalibrateConfig {
+        cameras: vec!["xtion".into()],
+        ..CalibrateConfig::default()
+    };
+    for (scenario, why) in [("straight", "straight"), ("spin", "spot")] {
+        let text = format!("extends = \"{scenario}\"\nname = \"{scenario}_test\"\n");
+        let tape = common::drive(&format!("pipeline_{scenario}"), &text, 1, 0.25);
+        let cal = calibrate(&tape, &cfg, &Silent).expect("calibrate");
+        let c = &cal.extrinsics.cameras["xtion"];
+        eprintln!("{scenario}: {:?} {}", c.verdict, c.reason);
+        assert_eq!(c.verdict, Verdict::Refused, "{scenario}");
+        assert!(c.reason.contains(why), "{scenario}: {}", c.reason);
+        assert!(c.xyz_m[0].is_none() && c.rpy_deg[2].is_none() && c.quaternion_xyzw.is_none());
+    }
+}
