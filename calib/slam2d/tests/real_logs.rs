@@ -113,15 +113,41 @@ fn mit_csail_raw_odometry_gives_a_consistent_map() {
     );
 }
 
-fn corrected(rel: &str, test: &str, max_1m: f64, max_5m: f64) {
+/// A corrected log run with the default drift injected, and what it must show.
+struct Corrected {
+    rel: &'static str,
+    test: &'static str,
+    /// Use only the first this many scans (keeps CI time moderate on the long logs).
+    prefix: Option<usize>,
+    /// Bounds on the mean translational RPE at 1 m and 5 m.
+    max_1m: f64,
+    max_5m: f64,
+    /// Least number of 1 m pairs.
+    min_pairs: usize,
+    /// Least crispness of the SLAM map, as a share of the map at the reference poses' (0: not checked).
+    min_crispness_share: f64,
+}
+
+fn corrected(case: Corrected) {
+    let Corrected { rel, test, .. } = case;
     let Some(t) = import_carmen(rel, test) else {
         return;
     };
-    let reference = to_traj(&tape::read_ground_truth(&t).expect("reference"));
-    let drift = Drift::default();
-    let (input, _) = tape::read_tape(&t, &SlamConfig::default()).unwrap();
+    let cfg = SlamConfig::default();
+    let (mut input, _) = tape::read_tape(&t, &cfg).unwrap();
+    if let Some(n) = case.prefix {
+        input.scans.truncate(n);
+    }
+    let end = input.scans.last().unwrap().stamp;
+    let reference: Vec<_> = tape::read_ground_truth(&t).expect("reference");
+    let reference = to_traj(
+        &reference
+            .into_iter()
+            .filter(|r| r.0 <= end)
+            .collect::<Vec<_>>(),
+    );
     let mut drifted = input.clone();
-    drift.apply_to(&mut drifted);
+    Drift::default().apply_to(&mut drifted);
     let odo = to_traj(
         &drifted
             .scans
@@ -129,7 +155,8 @@ fn corrected(rel: &str, test: &str, max_1m: f64, max_5m: f64) {
             .map(|s| (s.stamp, s.odom))
             .collect::<Vec<_>>(),
     );
-    let (res, _) = run_and_write(&t, Some(&drift), test);
+    let res = Slam::run(cfg, drifted).expect("slam");
+    output::write_dir(&calib_testdata::scratch(&format!("{test}_out")), &res).expect("write");
     let est = res.trajectory.to_trajectory();
     let (o50, s50) = (
         rpe_at(&reference, &odo, 50.0),
@@ -140,8 +167,11 @@ fn corrected(rel: &str, test: &str, max_1m: f64, max_5m: f64) {
         rpe_at(&reference, &est, 1.0),
         rpe_at(&reference, &est, 5.0),
     );
+    // The tape's odometry of a corrected log is the reference itself: its map is the reference map.
+    let (slam, reference_map) = (crispness(&res.grid), crispness(&odometry_map(&t, &res)));
     eprintln!(
-        "{rel}: at 50 m drifted odometry {:.3} m {:.2}°, SLAM {:.3} m {:.2}°",
+        "{rel}: {} scans, {} updates; at 50 m drifted odometry {:.3} m {:.2}°, SLAM {:.3} m {:.2}°; crispness {slam:.3} (reference poses {reference_map:.3})",
+        input.scans.len(), res.diagnostics.updates.len(),
         o50.translation.mean, o50.rotation_deg.mean, s50.translation.mean, s50.rotation_deg.mean
     );
     eprintln!(
@@ -150,7 +180,11 @@ fn corrected(rel: &str, test: &str, max_1m: f64, max_5m: f64) {
         e1.translation.mean, e1.translation.std, e1.rotation_deg.mean, e1.rotation_deg.std,
         e5.translation.mean, e5.translation.std, e5.rotation_deg.mean, e5.rotation_deg.std, e1.translation.count
     );
-    assert!(e1.translation.count > 300);
+    assert!(
+        e1.translation.count >= case.min_pairs,
+        "{} pairs",
+        e1.translation.count
+    );
     // Over 50 m the injected drift is metres; the filter removes it.
     assert!(
         o50.translation.mean > 3.0 && s50.translation.mean < 0.25 * o50.translation.mean,
@@ -159,25 +193,74 @@ fn corrected(rel: &str, test: &str, max_1m: f64, max_5m: f64) {
         s50.translation.mean
     );
     assert!(
-        e1.translation.mean < max_1m,
+        e1.translation.mean < case.max_1m,
         "1 m error {}",
         e1.translation.mean
     );
     assert!(
-        e5.translation.mean < max_5m,
+        e5.translation.mean < case.max_5m,
         "5 m error {}",
         e5.translation.mean
+    );
+    assert!(
+        slam > case.min_crispness_share * reference_map,
+        "crispness {slam} vs reference {reference_map}"
     );
 }
 
 #[test]
 fn intel_corrected_with_drift_recovers_the_reference() {
-    corrected("laser/intel-corrected.log.gz", "slam2d_intel", 0.07, 0.14);
+    corrected(Corrected {
+        rel: "laser/intel-corrected.log.gz",
+        test: "slam2d_intel",
+        prefix: None,
+        max_1m: 0.07,
+        max_5m: 0.14,
+        min_pairs: 300,
+        min_crispness_share: 0.0,
+    });
 }
 
 #[test]
 fn csail_corrected_with_drift_recovers_the_reference() {
-    corrected("laser/csail-corrected.log.gz", "slam2d_csail", 0.07, 0.14);
+    corrected(Corrected {
+        rel: "laser/csail-corrected.log.gz",
+        test: "slam2d_csail",
+        prefix: None,
+        max_1m: 0.07,
+        max_5m: 0.14,
+        min_pairs: 300,
+        min_crispness_share: 0.0,
+    });
+}
+
+#[test]
+fn freiburg_101_corrected_with_drift_recovers_the_reference() {
+    corrected(Corrected {
+        rel: "laser/freiburg-101-corrected.log.gz",
+        test: "slam2d_fr101",
+        prefix: None,
+        // Measured (seed 0): 0.048 m, 0.070 m; crispness 0.801 vs 0.808 at the reference poses.
+        max_1m: 0.06,
+        max_5m: 0.09,
+        min_pairs: 150,
+        min_crispness_share: 0.97,
+    });
+}
+
+#[test]
+fn freiburg_campus_corrected_with_drift_recovers_the_reference() {
+    corrected(Corrected {
+        rel: "laser/freiburg-campus-corrected.log.gz",
+        test: "slam2d_campus",
+        // 600 of 2008 scans: 520 m of the 1750 m drive, a loop around a building block.
+        prefix: Some(600),
+        // Measured (seed 0): 0.062 m, 0.093 m; crispness 0.775 vs 0.803 at the reference poses.
+        max_1m: 0.08,
+        max_5m: 0.12,
+        min_pairs: 400,
+        min_crispness_share: 0.94,
+    });
 }
 
 #[test]
