@@ -208,58 +208,52 @@ fn corrected(case: Corrected) {
     );
 }
 
-#[test]
-fn intel_corrected_with_drift_recovers_the_reference() {
-    corrected(Corrected {
-        rel: "laser/intel-corrected.log.gz",
-        test: "slam2d_intel",
+/// The bounds the Intel and CSAIL runs have always had; the others tighten them.
+fn case(rel: &'static str, test: &'static str) -> Corrected {
+    Corrected {
+        rel,
+        test,
         prefix: None,
         max_1m: 0.07,
         max_5m: 0.14,
         min_pairs: 300,
         min_crispness_share: 0.0,
-    });
+    }
+}
+
+#[test]
+fn intel_corrected_with_drift_recovers_the_reference() {
+    corrected(case("laser/intel-corrected.log.gz", "slam2d_intel"));
 }
 
 #[test]
 fn csail_corrected_with_drift_recovers_the_reference() {
-    corrected(Corrected {
-        rel: "laser/csail-corrected.log.gz",
-        test: "slam2d_csail",
-        prefix: None,
-        max_1m: 0.07,
-        max_5m: 0.14,
-        min_pairs: 300,
-        min_crispness_share: 0.0,
-    });
+    corrected(case("laser/csail-corrected.log.gz", "slam2d_csail"));
 }
 
 #[test]
 fn freiburg_101_corrected_with_drift_recovers_the_reference() {
+    // Measured (seed 0): 0.048 m, 0.070 m; crispness 0.801 vs 0.808 at the reference poses.
     corrected(Corrected {
-        rel: "laser/freiburg-101-corrected.log.gz",
-        test: "slam2d_fr101",
-        prefix: None,
-        // Measured (seed 0): 0.048 m, 0.070 m; crispness 0.801 vs 0.808 at the reference poses.
         max_1m: 0.06,
         max_5m: 0.09,
         min_pairs: 150,
         min_crispness_share: 0.97,
+        ..case("laser/freiburg-101-corrected.log.gz", "slam2d_fr101")
     });
 }
 
 #[test]
 fn freiburg_campus_corrected_with_drift_recovers_the_reference() {
+    // 600 of 2008 scans: 520 m of the 1750 m drive, a loop around a building block.
+    // Measured (seed 0): 0.062 m, 0.093 m; crispness 0.775 vs 0.803 at the reference poses.
     corrected(Corrected {
-        rel: "laser/freiburg-campus-corrected.log.gz",
-        test: "slam2d_campus",
-        // 600 of 2008 scans: 520 m of the 1750 m drive, a loop around a building block.
         prefix: Some(600),
-        // Measured (seed 0): 0.062 m, 0.093 m; crispness 0.775 vs 0.803 at the reference poses.
         max_1m: 0.08,
         max_5m: 0.12,
         min_pairs: 400,
         min_crispness_share: 0.94,
+        ..case("laser/freiburg-campus-corrected.log.gz", "slam2d_campus")
     });
 }
 
