@@ -31,4 +31,14 @@ pub enum GeomError {
         /// Offending stamp.
         next: f64,
     },
+    /// A camera model parameter is zero, negative, NaN or infinite.
+    #[error("{param} = {value} is invalid ({why})")]
+    BadIntrinsics {
+        /// The parameter name (`fx`, `k1`, `width`...).
+        param: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why it is rejected.
+        why: &'static str,
+    },
 }

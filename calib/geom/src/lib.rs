@@ -2,8 +2,10 @@
 //!
 //! Poses are `nalgebra::Isometry3<f64>` (SE(3)) and [`Pose2`] (SE(2)); a [`Trajectory`] is a
 //! time-ordered list of stamped SE(3) poses with proper (geodesic) interpolation between them,
-//! read from and written to TUM files.
+//! read from and written to TUM files. [`camera`] is the shared camera model (pinhole +
+//! plumb_bob distortion).
 
+pub mod camera;
 mod error;
 mod pose2;
 mod se3;

@@ -7,7 +7,7 @@ use calib_geom::Pose3;
 use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion};
 
 use crate::error::{RegisterError, Result};
-use crate::intrinsics::{Distortion, Intrinsics};
+use crate::intrinsics::{validate, Distortion, Intrinsics};
 use crate::model::DepthColorModel;
 use crate::yaml::Doc;
 
@@ -71,7 +71,7 @@ fn camera(doc: &Doc, (width, height): (u32, u32)) -> Result<Intrinsics> {
     } else {
         "color"
     };
-    cam.validate(which)
+    validate(&cam, which)
         .map_err(|e| RegisterError::field(doc.file(), "cameraMatrix", e.to_string()))?;
     Ok(cam)
 }

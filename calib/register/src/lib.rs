@@ -27,7 +27,7 @@ pub use cloud::PointCloud;
 pub use colorize::{load_rgb, overlay, save_rgb, ColoredDepth, ColorizeConfig};
 pub use depth::DepthImage;
 pub use error::{RegisterError, Result};
-pub use intrinsics::{Distortion, Intrinsics};
+pub use intrinsics::{validate, Distortion, Intrinsics};
 pub use kinect2::{
     from_freenect2, is_kinect2_dir, load_kinect2, Freenect2IrParams, COLOR_SIZE, DEPTH_SIZE,
 };

@@ -4,7 +4,7 @@ use calib_geom::Pose3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{RegisterError, Result};
-use crate::intrinsics::Intrinsics;
+use crate::intrinsics::{validate, Intrinsics};
 
 /// Which depth a stream (or tape topic) holds.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -55,8 +55,8 @@ pub struct DepthColorModel {
 impl DepthColorModel {
     /// A validated model with no depth shift.
     pub fn new(depth: Intrinsics, color: Intrinsics, depth_to_color: Pose3) -> Result<Self> {
-        depth.validate("depth")?;
-        color.validate("color")?;
+        validate(&depth, "depth")?;
+        validate(&color, "color")?;
         let t = depth_to_color.translation.vector;
         let q = depth_to_color.rotation.coords;
         if !t.iter().chain(q.iter()).all(|v| v.is_finite()) {

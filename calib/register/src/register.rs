@@ -8,6 +8,7 @@ use rayon::prelude::*;
 
 use crate::depth::DepthImage;
 use crate::error::Result;
+use crate::intrinsics::validate;
 use crate::lut::{ProjectionLut, RayTable, NOWHERE};
 use crate::model::DepthColorModel;
 
@@ -32,8 +33,8 @@ pub struct Targets {
 impl Registration {
     /// Precomputes the tables of `model` (validated again here).
     pub fn new(model: DepthColorModel) -> Result<Self> {
-        model.depth.validate("depth")?;
-        model.color.validate("color")?;
+        validate(&model.depth, "depth")?;
+        validate(&model.color, "color")?;
         let rays = RayTable::new(&model.depth);
         let lut = ProjectionLut::new(&model, &rays);
         Ok(Registration { model, rays, lut })

@@ -7,7 +7,7 @@ use calib_geom::{pose_from_xyz_rpy, Pose3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{RegisterError, Result};
-use crate::intrinsics::{Distortion, Intrinsics};
+use crate::intrinsics::{validate, Distortion, Intrinsics};
 use crate::model::{DepthColorModel, DepthKind};
 use crate::yaml::Doc;
 
@@ -143,7 +143,7 @@ pub fn read_camera_info(path: &Path) -> Result<Intrinsics> {
         cy: k[5],
         dist,
     };
-    cam.validate("camera_info")
+    validate(&cam, "camera_info")
         .map_err(|e| RegisterError::field(doc.file(), "camera_matrix", e.to_string()))?;
     Ok(cam)
 }
