@@ -66,13 +66,25 @@ pub struct Slam {
     map: Map,
     records: Vec<FrameRecord>,
     last: Option<LastFrame>,
-    velocity: Option<Pose3>,
+    /// Last inter-frame motion (`t_cw` of the newer times the inverse of the older) and its seconds.
+    velocity: Option<(Pose3, f64)>,
     ref_kf: KfId,
     lost: bool,
     last_kf_frame: usize,
     last_reloc_frame: Option<usize>,
     loops: Vec<LoopRecord>,
     timings: Vec<FrameTiming>,
+}
+
+/// The constant-velocity motion over `ratio` times the last interval (frames dropped, skipped
+/// or subsampled unevenly); the motion itself when the ratio is not a sane positive number.
+fn scaled_motion(v: &Pose3, ratio: f64) -> Pose3 {
+    if !(ratio.is_finite() && ratio > 0.0) || (ratio - 1.0).abs() < 1e-3 {
+        return *v;
+    }
+    unit(calib_geom::se3_exp(
+        &(calib_geom::se3_log(v) * ratio.min(4.0)),
+    ))
 }
 
 /// Wall-clock time spent on one frame, milliseconds (for benchmarks; not part of any output).
@@ -174,6 +186,7 @@ impl Slam {
         if let (false, Some(last)) = (self.lost, &self.last) {
             predicted = self
                 .velocity
+                .map(|(v, dt)| scaled_motion(&v, (cur.frame.stamp - last.frame.stamp) / dt))
                 .is_some_and(|v| tracking::track_with_motion_model(cur, last, &v, &self.map, cfg))
                 || tracking::track_reference_keyframe(cur, &last.t_cw, self.ref_kf, &self.map);
         }
@@ -264,10 +277,12 @@ impl Slam {
         self.lost = false;
         // Renormalized: the motion model feeds each pose into the next, so rounding in the
         // quaternion's norm would otherwise grow ~2.4× per frame (a scaled "rotation" by frame 40).
-        self.velocity = self
-            .last
-            .as_ref()
-            .map(|l| unit(cur.t_cw * l.t_cw.inverse()));
+        self.velocity = self.last.as_ref().map(|l| {
+            (
+                unit(cur.t_cw * l.t_cw.inverse()),
+                cur.frame.stamp - l.frame.stamp,
+            )
+        });
         self.last = Some(LastFrame {
             frame: cur.frame,
             t_cw: unit(cur.t_cw),
