@@ -2,13 +2,16 @@
 //! give: each camera link's mount in the base_link that the laser SLAM defines, and the clock
 //! offset between the robot and camera trajectories.
 
-use calib_geom::{normalize_angle, rpy_of, Pose3};
+use std::path::Path;
+
+use calib_geom::{normalize_angle, rpy_of, Pose3, StampedPose, Trajectory};
 use calib_sim::{FramePose, GroundTruth};
 use calib_tape::topics::frame;
 use calib_tape::{Tape, GROUND_TRUTH_METADATA};
 use serde::{Deserialize, Serialize};
 
 use crate::rig::planar;
+use crate::{CameraTrack, PipelineError, Progress, Result, VslamPass};
 
 /// Estimate minus truth; `None` where the estimate is refused.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -72,4 +75,44 @@ impl Truth {
             time_offset_s: time_offset_s.zip(self.time_offset(cam)).map(|(e, t)| e - t),
         })
     }
+}
+
+/// A camera pass for measuring pass 2 alone, never for calibrating: the true trajectory of the
+/// color optical frame (`/ground_truth/<cam>/pose`) relative to its first pose, re-stamped by
+/// the camera's clock — what a perfect visual SLAM would give. Use with `calibrate_with`.
+pub fn reference_camera(
+    tape: &Path,
+    name: &str,
+    _: &VslamPass,
+    _: &dyn Progress,
+) -> Result<CameraTrack> {
+    let t = Tape::open(tape).map_err(|e| PipelineError::tape(tape, e))?;
+    let offset = Truth::read(&t)
+        .and_then(|truth| truth.0.clocks.get(name).map(|c| c.offset))
+        .ok_or_else(|| PipelineError::tape(tape, format!("no ground truth for {name}")))?;
+    let poses =
+        calib_tape::trajectory::read_trajectory(&t, &calib_tape::topics::gt_camera_pose(name))
+            .map_err(|e| PipelineError::tape(tape, e))?;
+    let first = poses
+        .poses()
+        .first()
+        .ok_or_else(|| PipelineError::tape(tape, format!("no reference poses of {name}")))?
+        .pose
+        .inverse();
+    let frames = Trajectory::from_unordered(
+        poses
+            .poses()
+            .iter()
+            .map(|p| StampedPose {
+                t: p.t + offset,
+                pose: first * p.pose,
+            })
+            .collect(),
+    );
+    Ok(CameraTrack {
+        keyframes: frames.clone(),
+        frames,
+        summary: serde_json::Value::Null,
+        run: None,
+    })
 }

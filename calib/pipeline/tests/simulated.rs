@@ -6,12 +6,29 @@ mod common;
 use calib_align::Verdict;
 use calib_pipeline::{calibrate, CalibrateConfig, Silent};
 
-/// One lap of the thesis figure eight (≈ 50 s, both turn directions), quarter-scale Kinect color.
-const ONE_LAP: &str = "extends = \"thesis\"\nname = \"one_lap\"\n[route]\nlaps = 1\n";
+/// One lap of the thesis figure eight (≈ 50 s, both turn directions) with the thesis rig, the
+/// Kinect's color at quarter scale (480 × 270) for speed, the Xtion's at its own 640 × 480.
+const ONE_LAP: &str = r#"
+extends = "thesis"
+name = "one_lap"
+[route]
+laps = 1
+[[cameras]]
+name = "kinect2"
+model = "kinect2"
+mount = { xyz = [0.03, -0.10, 1.225], rpy_deg = [0.0, 0.0, 0.0] }
+color_scale = 0.25
+clock = { offset = 0.035, latency = 0.05, jitter = 0.006, drop_rate = 0.01 }
+[[cameras]]
+name = "xtion"
+model = "xtion"
+mount = { xyz = [0.08, 0.05, 1.15], rpy_deg = [0.0, 55.0, 0.0] }
+clock = { offset = -0.021, latency = 0.03, jitter = 0.004, drop_rate = 0.01 }
+"#;
 
 #[test]
 fn one_lap_of_the_thesis_drive_against_the_truth() {
-    let tape = common::drive("pipeline_one_lap", ONE_LAP, 2, 0.25);
+    let tape = common::drive("pipeline_one_lap", ONE_LAP, 2, None);
     let cal = calibrate(&tape, &CalibrateConfig::default(), &Silent).expect("calibrate");
     let out = calib_testdata::scratch("pipeline_one_lap").join("out");
     cal.write(&out).expect("write");
@@ -74,7 +91,7 @@ fn straight_and_spin_drives_are_refused_with_the_reason() {
     };
     for (scenario, why) in [("straight", "straight"), ("spin", "spot")] {
         let text = format!("extends = \"{scenario}\"\nname = \"{scenario}_test\"\n");
-        let tape = common::drive(&format!("pipeline_{scenario}"), &text, 1, 0.25);
+        let tape = common::drive(&format!("pipeline_{scenario}"), &text, 1, Some(0.25));
         let cal = calibrate(&tape, &cfg, &Silent).expect("calibrate");
         let c = &cal.extrinsics.cameras["xtion"];
         eprintln!("{scenario}: {:?} {}", c.verdict, c.reason);
