@@ -100,10 +100,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 p.json,
                 &rep,
                 &title,
-                &[
-                    ("translation [m]", &rep.translation),
-                    ("rotation [deg]", &rep.rotation_deg),
-                ],
+                &pose_rows(&rep.translation, &rep.rotation_deg),
             )
         }
         Metric::Rpe {
@@ -128,10 +125,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 p.json,
                 &rep,
                 &title,
-                &[
-                    ("translation [m]", &rep.translation),
-                    ("rotation [deg]", &rep.rotation_deg),
-                ],
+                &pose_rows(&rep.translation, &rep.rotation_deg),
             )
         }
         Metric::MeanDistance(p) => {
@@ -194,6 +188,17 @@ fn load(path: &Path) -> anyhow::Result<Trajectory> {
 }
 
 /// Prints `report` as JSON, or `title` and a table of the statistics rows.
+/// The two rows of a pose error: translation and rotation.
+fn pose_rows<'a>(
+    translation: &'a Stats,
+    rotation_deg: &'a Stats,
+) -> [(&'static str, &'a Stats); 2] {
+    [
+        ("translation [m]", translation),
+        ("rotation [deg]", rotation_deg),
+    ]
+}
+
 fn emit(
     json: bool,
     report: &impl Serialize,
