@@ -1,7 +1,9 @@
 //! Per-frame costs of the thesis rig: ray table setup, color and depth rendering, JPEG encoding.
 //! `cargo bench -p calib-sim --bench frames`.
 
-use calib_sim::{cast_image, render_color, render_depth, upsample, Rig, Route, Scenario, World};
+use calib_sim::{
+    cast_image, encode_jpeg, render_color, render_depth, upsample, Rig, Route, Scenario, World,
+};
 use std::time::Instant;
 
 fn time<T>(label: &str, reps: usize, mut f: impl FnMut() -> T) -> T {
@@ -42,16 +44,7 @@ fn main() {
             rgb
         };
         time(&format!("{name} color jpeg"), 5, || {
-            let mut data = Vec::new();
-            jpeg_encoder::Encoder::new(&mut data, 90)
-                .encode(
-                    &rgb,
-                    k.width as u16,
-                    k.height as u16,
-                    jpeg_encoder::ColorType::Rgb,
-                )
-                .expect("jpeg");
-            data.len()
+            encode_jpeg(&rgb, &k).expect("jpeg").len()
         });
         let pose = route.pose_at(20.0) * cam.base_to_depth();
         time(&format!("{name} depth render"), 5, || {

@@ -1,11 +1,11 @@
-//! Camera models: pinhole with plumb_bob distortion, and the two RGB-D devices (Kinect v2,
-//! Xtion PRO LIVE) with their imagers' intrinsics, the offset between depth and color imagers,
-//! and their depth error models.
+//! The two RGB-D devices (Kinect v2, Xtion PRO LIVE): their imagers' intrinsics (the shared
+//! pinhole + plumb_bob model of `calib_geom::camera`), the offset between depth and color
+//! imagers, and their depth error models.
 
+use calib_geom::camera::{Distortion, Intrinsics};
 use calib_geom::Pose3;
 use calib_tape::msg::{CameraInfo, Header};
-use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
-use rayon::prelude::*;
+use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 
 /// Which device a camera is.
@@ -29,108 +29,28 @@ impl DeviceModel {
     }
 }
 
-/// Pinhole intrinsics with plumb_bob distortion (k1, k2, p1, p2, k3); pixel centres at integers.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Intrinsics {
-    /// Columns.
-    pub width: u32,
-    /// Rows.
-    pub height: u32,
-    /// Focal length in x, pixels.
-    pub fx: f64,
-    /// Focal length in y, pixels.
-    pub fy: f64,
-    /// Principal point x, pixels.
-    pub cx: f64,
-    /// Principal point y, pixels.
-    pub cy: f64,
-    /// k1, k2, p1, p2, k3.
-    pub dist: [f64; 5],
+/// The `sensor_msgs/CameraInfo` of an imager with intrinsics `intr` (plumb_bob, no
+/// rectification).
+pub fn camera_info(intr: &Intrinsics, header: Header) -> CameraInfo {
+    let Intrinsics { fx, fy, cx, cy, .. } = *intr;
+    CameraInfo {
+        header,
+        height: intr.height,
+        width: intr.width,
+        distortion_model: "plumb_bob".into(),
+        d: intr.dist.to_opencv().to_vec(),
+        k: [fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0],
+        r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        p: [fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0],
+        ..CameraInfo::default()
+    }
 }
 
-impl Intrinsics {
-    /// Applies the distortion to normalized coordinates.
-    pub fn distort(&self, x: f64, y: f64) -> (f64, f64) {
-        let [k1, k2, p1, p2, k3] = self.dist;
-        let r2 = x * x + y * y;
-        let radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-        (
-            x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x),
-            y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y,
-        )
-    }
-
-    /// The pixel where a point in the optical frame appears (`None` behind the camera).
-    pub fn project(&self, p: &Vector3<f64>) -> Option<(f64, f64)> {
-        if p.z <= 1e-9 {
-            return None;
-        }
-        let (x, y) = self.distort(p.x / p.z, p.y / p.z);
-        Some((self.fx * x + self.cx, self.fy * y + self.cy))
-    }
-
-    /// Normalized (undistorted) coordinates of pixel (`u`, `v`), by fixed-point iteration to
-    /// 1e-12 (at most 100 steps).
-    pub fn undistort(&self, u: f64, v: f64) -> (f64, f64) {
-        let (xd, yd) = ((u - self.cx) / self.fx, (v - self.cy) / self.fy);
-        let (mut x, mut y) = (xd, yd);
-        for _ in 0..100 {
-            let (dx, dy) = self.distort(x, y);
-            let (ex, ey) = (xd - dx, yd - dy);
-            x += ex;
-            y += ey;
-            if ex.abs() + ey.abs() < 1e-12 {
-                break;
-            }
-        }
-        (x, y)
-    }
-
-    /// The ray `(x, y, 1)` in the optical frame of every pixel, row-major: a point at depth z along
-    /// it is `z · ray`.
-    pub fn rays(&self) -> Vec<Vector3<f64>> {
-        let rows: Vec<Vec<Vector3<f64>>> = (0..self.height)
-            .into_par_iter()
-            .map(|v| {
-                (0..self.width)
-                    .map(|u| {
-                        let (x, y) = self.undistort(u as f64, v as f64);
-                        Vector3::new(x, y, 1.0)
-                    })
-                    .collect()
-            })
-            .collect();
-        rows.into_iter().flatten().collect()
-    }
-
-    /// The same camera at `scale` times the resolution.
-    pub fn scaled(&self, scale: f64) -> Intrinsics {
-        Intrinsics {
-            width: ((self.width as f64 * scale).round() as u32).max(1),
-            height: ((self.height as f64 * scale).round() as u32).max(1),
-            fx: self.fx * scale,
-            fy: self.fy * scale,
-            cx: (self.cx + 0.5) * scale - 0.5,
-            cy: (self.cy + 0.5) * scale - 0.5,
-            dist: self.dist,
-        }
-    }
-
-    /// The `sensor_msgs/CameraInfo` of this imager.
-    pub fn camera_info(&self, header: Header) -> CameraInfo {
-        CameraInfo {
-            header,
-            height: self.height,
-            width: self.width,
-            distortion_model: "plumb_bob".into(),
-            d: self.dist.to_vec(),
-            k: [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0],
-            r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-            p: [
-                self.fx, 0.0, self.cx, 0.0, 0.0, self.fy, self.cy, 0.0, 0.0, 0.0, 1.0, 0.0,
-            ],
-            ..CameraInfo::default()
-        }
+/// Intrinsics of the device models: pinhole with plumb_bob coefficients in OpenCV order.
+fn intrinsics(size: (u32, u32), f: (f64, f64), c: (f64, f64), d: [f64; 5]) -> Intrinsics {
+    Intrinsics {
+        dist: Distortion::from_opencv(&d).expect("five coefficients"),
+        ..Intrinsics::pinhole(size.0, size.1, f.0, f.1, c.0, c.1)
     }
 }
 
@@ -209,25 +129,19 @@ impl Device {
         match model {
             DeviceModel::Kinect2 => Device {
                 model,
-                color: Intrinsics {
-                    width: 1920,
-                    height: 1080,
-                    fx: 1056.0,
-                    fy: 1055.0,
-                    cx: 958.5,
-                    cy: 538.0,
-                    dist: [0.045, -0.048, 0.0006, -0.0004, 0.012],
-                }
-                .scaled(color_scale),
-                depth: Intrinsics {
-                    width: 512,
-                    height: 424,
-                    fx: 365.6,
-                    fy: 365.4,
-                    cx: 257.2,
-                    cy: 206.8,
-                    dist: [0.092, -0.272, 0.0, 0.0, 0.094],
-                },
+                color: intrinsics(
+                    (1920, 1080),
+                    (1056.0, 1055.0),
+                    (958.5, 538.0),
+                    [0.045, -0.048, 0.0006, -0.0004, 0.012],
+                )
+                .scaled_by(color_scale),
+                depth: intrinsics(
+                    (512, 424),
+                    (365.6, 365.4),
+                    (257.2, 206.8),
+                    [0.092, -0.272, 0.0, 0.0, 0.094],
+                ),
                 // The color camera sits 5.2 cm right of the IR camera (seen from behind).
                 link_to_color: optical_at(-0.052),
                 link_to_depth: optical_at(0.0),
@@ -243,25 +157,19 @@ impl Device {
             },
             DeviceModel::Xtion => Device {
                 model,
-                color: Intrinsics {
-                    width: 640,
-                    height: 480,
-                    fx: 538.0,
-                    fy: 537.0,
-                    cx: 318.9,
-                    cy: 241.2,
-                    dist: [0.035, -0.092, 0.0011, -0.0006, 0.0],
-                }
-                .scaled(color_scale),
-                depth: Intrinsics {
-                    width: 640,
-                    height: 480,
-                    fx: 570.3,
-                    fy: 570.3,
-                    cx: 319.5,
-                    cy: 239.5,
-                    dist: [-0.028, 0.061, 0.0, 0.0, 0.0],
-                },
+                color: intrinsics(
+                    (640, 480),
+                    (538.0, 537.0),
+                    (318.9, 241.2),
+                    [0.035, -0.092, 0.0011, -0.0006, 0.0],
+                )
+                .scaled_by(color_scale),
+                depth: intrinsics(
+                    (640, 480),
+                    (570.3, 570.3),
+                    (319.5, 239.5),
+                    [-0.028, 0.061, 0.0, 0.0, 0.0],
+                ),
                 // IR camera 2 cm right of the link origin, color 2.5 cm further right, projector
                 // 7.5 cm left of the IR camera.
                 link_to_color: optical_at(-0.045),
@@ -304,23 +212,25 @@ impl Device {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector3;
 
     #[test]
-    fn undistort_inverts_projection() {
+    fn every_pixel_of_the_device_imagers_has_a_ray() {
         for m in [DeviceModel::Kinect2, DeviceModel::Xtion] {
             let d = Device::new(m, 1.0, 1.0);
             for k in [d.color, d.depth] {
                 for (u, v) in [
-                    (0.0, 0.0),
-                    (k.width as f64 - 1.0, 3.0),
-                    (k.cx, k.cy),
-                    (100.0, k.height as f64 - 1.0),
+                    (0, 0),
+                    (k.width - 1, 0),
+                    (0, k.height - 1),
+                    (k.width - 1, k.height - 1),
                 ] {
-                    let (x, y) = k.undistort(u, v);
-                    let (pu, pv) = k.project(&Vector3::new(x * 2.0, y * 2.0, 2.0)).unwrap();
+                    let ray = k.pixel_ray(u as f64, v as f64);
                     assert!(
-                        (pu - u).abs() < 1e-6 && (pv - v).abs() < 1e-6,
-                        "{m:?} {u},{v} -> {pu},{pv}"
+                        ray.is_some(),
+                        "{m:?} {}x{} corner {u},{v}",
+                        k.width,
+                        k.height
                     );
                 }
             }
@@ -338,7 +248,7 @@ mod tests {
     #[test]
     fn scaling_keeps_the_field_of_view() {
         let k = Device::new(DeviceModel::Kinect2, 1.0, 1.0).color;
-        let s = k.scaled(0.25);
+        let s = k.scaled_by(0.25);
         assert_eq!((s.width, s.height), (480, 270));
         let p = Vector3::new(0.3, -0.2, 1.0);
         let (u, v) = k.project(&p).unwrap();

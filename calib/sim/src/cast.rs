@@ -177,15 +177,18 @@ impl RowCast {
             for k in 0..3 {
                 let up = d[k] > 0.0;
                 let tk = if up { hi[k] } else { lo[k] } * inv[k];
-                let take = (up || d[k] < 0.0) && tk < t;
+                let take = (up | (d[k] < 0.0)) & (tk < t);
                 t = if take { tk } else { t };
                 axis = if take { k as u64 } else { axis };
                 face = if take { 2 * k as u64 + up as u64 } else { face };
             }
-            let valid = t > 0.0 && t.is_finite();
+            let valid = (t > 0.0) & t.is_finite();
             t_out[i] = if valid { t } else { f64::NAN };
             axis_out[i] = axis;
-            mat_out[i] = faces[face as usize];
+            mat_out[i] = face;
+        }
+        for m in mat_out.iter_mut() {
+            *m = faces[*m as usize];
         }
     }
 
@@ -225,9 +228,10 @@ impl RowCast {
                 let further = a > near;
                 near = if further { a } else { near };
                 near_axis = if further { k as u64 } else { near_axis };
-                far = far.min(b);
+                // `f64::min` without its NaN rule (`b` NaN keeps `far`, as `min` does): vectorizes.
+                far = if b < far { b } else { far };
             }
-            let take = covered && near <= far && near > 1e-9 && near < t_out[i];
+            let take = covered & (near <= far) & (near > 1e-9) & (near < t_out[i]);
             t_out[i] = if take { near } else { t_out[i] };
             axis_out[i] = if take { near_axis } else { axis_out[i] };
             mat_out[i] = if take { material } else { mat_out[i] };

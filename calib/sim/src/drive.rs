@@ -2,13 +2,13 @@
 //! sensor sample, then make each sample's measurement from the true pose and write it to the tape
 //! in receipt order (heavy frames rendered in parallel batches).
 
-use crate::camera::DeviceModel;
+use crate::camera::{camera_info, DeviceModel};
 use crate::clock::{schedule, Sample};
 use crate::depth::render_depth;
 use crate::error::{Result, SimError};
 use crate::laser;
 use crate::odometry::{simulate_odometry, OdomSample};
-use crate::render::{render_color, upsample};
+use crate::render::{encode_jpeg, render_color, upsample};
 use crate::rig::{CameraRig, Rig};
 use crate::route::Route;
 use crate::scenario::{ClockConfig, Scenario};
@@ -509,15 +509,7 @@ impl Measure<'_> {
         }
         let header = self.header(s.stamp, &topics::frame::color_optical(name));
         let image = if cam.device.color_jpeg {
-            let mut data = Vec::new();
-            let enc = jpeg_encoder::Encoder::new(&mut data, 90);
-            enc.encode(
-                &pixels,
-                intr.width as u16,
-                intr.height as u16,
-                jpeg_encoder::ColorType::Rgb,
-            )
-            .map_err(|e| SimError::Jpeg {
+            let data = encode_jpeg(&pixels, intr).map_err(|e| SimError::Jpeg {
                 topic: topics::color_compressed(name),
                 reason: e.to_string(),
             })?;
@@ -551,7 +543,7 @@ impl Measure<'_> {
             self.out(
                 topics::color_info(name),
                 s,
-                Message::Info(Box::new(intr.camera_info(header))),
+                Message::Info(Box::new(camera_info(intr, header))),
             ),
             self.out(topics::gt_camera_pose(name), s, Message::Pose(truth)),
         ])
@@ -587,7 +579,7 @@ impl Measure<'_> {
             self.out(
                 topics::depth_info(name),
                 s,
-                Message::Info(Box::new(intr.camera_info(header))),
+                Message::Info(Box::new(camera_info(intr, header))),
             ),
         ]
     }

@@ -23,14 +23,15 @@ mod texture;
 mod truth;
 mod world;
 
-pub use camera::{optical_rotation, DepthModel, Device, DeviceModel, Intrinsics};
+pub use calib_geom::camera::{Distortion, Intrinsics};
+pub use camera::{camera_info, optical_rotation, DepthModel, Device, DeviceModel};
 pub use clock::{schedule, Sample};
 pub use depth::render_depth;
 pub use drive::{simulate, DriveSummary, Progress, SimOptions};
 pub use error::{Result, SimError};
 pub use laser::{beam_count, scan, time_increment};
 pub use odometry::{simulate_odometry, OdomSample};
-pub use render::{cast_image, render_color, upsample, RayTable};
+pub use render::{cast_image, encode_jpeg, render_color, upsample, RayTable, JPEG_QUALITY};
 pub use rig::{CameraRig, Rig};
 pub use route::{Route, State, ROUTE_DT};
 pub use scenario::{

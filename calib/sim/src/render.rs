@@ -4,10 +4,10 @@
 //! that can cover it. A row's rays are cast together (`cast.rs`); rows run in parallel (rayon);
 //! every row's noise has its own seeded stream, so the result does not depend on threads.
 
-use crate::camera::Intrinsics;
 use crate::cast::{RowCast, RowKeys, TILE};
 use crate::noise::{pixel_noise3, rng_for};
 use crate::world::{Hit, World};
+use calib_geom::camera::Intrinsics;
 use calib_geom::Pose3;
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -45,7 +45,15 @@ fn extent<'a>(rays: impl IntoIterator<Item = &'a Vector3<f64>>) -> Rect {
 impl RayTable {
     /// The table of `intr`.
     pub fn new(intr: &Intrinsics) -> RayTable {
-        let rays = intr.rays();
+        let rays: Vec<Vector3<f64>> = (0..intr.height)
+            .into_par_iter()
+            .flat_map_iter(|v| {
+                (0..intr.width).map(move |u| {
+                    intr.pixel_ray(u as f64, v as f64)
+                        .expect("the device models' distortion is invertible over their images")
+                })
+            })
+            .collect();
         let w = intr.width as usize;
         let rows = rays
             .chunks(w)
@@ -246,7 +254,28 @@ pub fn render_color(
     px.into_iter().flatten().collect()
 }
 
-/// Resamples an rgb8 image rendered with `from = to.scaled(s)` to the intrinsics `to`
+/// JPEG quality of compressed color, as the Kinect v2 ROS driver publishes it.
+pub const JPEG_QUALITY: u8 = 90;
+
+/// An rgb8 image of `intr`'s size as the Kinect v2 ROS driver publishes it compressed: JPEG
+/// quality [`JPEG_QUALITY`] with 4:2:0 chroma (libjpeg's and OpenCV's default subsampling).
+pub fn encode_jpeg(
+    rgb: &[u8],
+    intr: &Intrinsics,
+) -> std::result::Result<Vec<u8>, jpeg_encoder::EncodingError> {
+    let mut data = Vec::new();
+    let mut enc = jpeg_encoder::Encoder::new(&mut data, JPEG_QUALITY);
+    enc.set_sampling_factor(jpeg_encoder::SamplingFactor::R_4_2_0);
+    enc.encode(
+        rgb,
+        intr.width as u16,
+        intr.height as u16,
+        jpeg_encoder::ColorType::Rgb,
+    )?;
+    Ok(data)
+}
+
+/// Resamples an rgb8 image rendered with `from = to.scaled_by(s)` to the intrinsics `to`
 /// (bilinear; pixel u of `to` is pixel (u + 0.5)·s − 0.5 of `from`).
 pub fn upsample(rgb: &[u8], from: &Intrinsics, to: &Intrinsics) -> Vec<u8> {
     let (fw, fh) = (from.width as usize, from.height as usize);
@@ -268,20 +297,24 @@ pub fn upsample(rgb: &[u8], from: &Intrinsics, to: &Intrinsics) -> Vec<u8> {
     };
     let (cols, rows) = (taps(to.width as usize, fw), taps(to.height as usize, fh));
     let mut out = vec![0u8; 3 * (to.width * to.height) as usize];
+    // Separable in exact integers: blend the two source rows, then the two columns of that.
     out.par_chunks_mut(3 * to.width as usize)
         .zip(&rows)
-        .for_each(|(line, &(y0, y1, ay))| {
+        .for_each_init(Vec::new, |blend: &mut Vec<u32>, (line, &(y0, y1, ay))| {
             let (r0, r1) = (
                 &rgb[3 * y0 * fw..3 * (y0 + 1) * fw],
                 &rgb[3 * y1 * fw..3 * (y1 + 1) * fw],
             );
+            blend.clear();
+            blend.extend(
+                r0.iter()
+                    .zip(r1)
+                    .map(|(&a, &c)| a as u32 * (256 - ay) + c as u32 * ay),
+            );
             for (px, &(x0, x1, ax)) in line.chunks_exact_mut(3).zip(&cols) {
+                let (p0, p1) = (&blend[3 * x0..3 * x0 + 3], &blend[3 * x1..3 * x1 + 3]);
                 for k in 0..3 {
-                    let (a, b) = (r0[3 * x0 + k] as u32, r0[3 * x1 + k] as u32);
-                    let (c, d) = (r1[3 * x0 + k] as u32, r1[3 * x1 + k] as u32);
-                    let top = a * (256 - ax) + b * ax;
-                    let bot = c * (256 - ax) + d * ax;
-                    px[k] = ((top * (256 - ay) + bot * ay + 32768) >> 16) as u8;
+                    px[k] = ((p0[k] * (256 - ax) + p1[k] * ax + 32768) >> 16) as u8;
                 }
             }
         });
@@ -298,7 +331,7 @@ mod tests {
     #[test]
     fn upsampling_follows_the_scaled_pixel_grid() {
         let to = Device::new(DeviceModel::Kinect2, 1.0, 1.0).color;
-        let from = to.scaled(0.5);
+        let from = to.scaled_by(0.5);
         // A horizontal ramp: value = source column.
         let (w, h) = (from.width as usize, from.height as usize);
         let src: Vec<u8> = (0..w * h).flat_map(|i| [(i % w) as u8; 3]).collect();

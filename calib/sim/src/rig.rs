@@ -68,7 +68,7 @@ impl Rig {
                 let mount = c.mount.pose();
                 CameraRig {
                     cfg: c.clone(),
-                    color_rays: RayTable::new(&device.color.scaled(c.color_render_scale)),
+                    color_rays: RayTable::new(&device.color.scaled_by(c.color_render_scale)),
                     depth_rays: RayTable::new(&device.depth),
                     nominal: nominal_mount(
                         &mount,

@@ -5,22 +5,27 @@ use crate::error::{Result, SimError};
 use crate::scenario::TextureConfig;
 use std::path::{Path, PathBuf};
 
-/// An RGB texture with its mipmap pyramid (values 0–255 as f32).
+/// An RGB texture with its mipmap pyramid (8 bits per channel, padded to 4 bytes per texel so a
+/// texel is one load; filtered in f32).
 #[derive(Debug, Clone)]
 pub struct Texture {
     levels: Vec<Level>,
+    /// Width over height of the base image.
+    width_per_height: f64,
 }
 
 #[derive(Debug, Clone)]
 struct Level {
     w: usize,
     h: usize,
-    px: Vec<[f32; 3]>,
+    px: Vec<[u8; 4]>,
 }
 
 impl Level {
+    #[inline]
     fn at(&self, x: usize, y: usize) -> [f32; 3] {
-        self.px[y * self.w + x]
+        let p = self.px[y * self.w + x];
+        [p[0] as f32, p[1] as f32, p[2] as f32]
     }
 
     /// Bilinear lookup with wrap-around at fractions (`fu`, `fv`) ∈ [0, 1) of the image.
@@ -54,14 +59,19 @@ impl Level {
         let mut px = Vec::with_capacity(w * h);
         for y in 0..h {
             for x in 0..w {
-                let mut s = [0.0; 3];
+                let mut s = [0.0f32; 3];
                 for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
                     let p = self.at((2 * x + dx).min(self.w - 1), (2 * y + dy).min(self.h - 1));
                     for k in 0..3 {
                         s[k] += p[k] * 0.25;
                     }
                 }
-                px.push(s);
+                px.push([
+                    (s[0] + 0.5) as u8,
+                    (s[1] + 0.5) as u8,
+                    (s[2] + 0.5) as u8,
+                    0,
+                ]);
             }
         }
         Level { w, h, px }
@@ -73,14 +83,17 @@ impl Texture {
     pub fn from_rgb8(w: usize, h: usize, data: &[u8]) -> Texture {
         let px = data
             .chunks_exact(3)
-            .map(|p| [p[0] as f32, p[1] as f32, p[2] as f32])
+            .map(|p| [p[0], p[1], p[2], 0])
             .collect();
         let mut levels = vec![Level { w, h, px }];
         while levels.last().is_some_and(|l| l.w > 1 || l.h > 1) {
             let next = levels.last().map(Level::halved).expect("non-empty");
             levels.push(next);
         }
-        Texture { levels }
+        Texture {
+            width_per_height: w as f64 / h as f64,
+            levels,
+        }
     }
 
     /// Reads a PNG or JPEG file.
@@ -156,7 +169,7 @@ impl Texture {
         } else {
             0
         };
-        let v = v / self.aspect();
+        let v = v * self.width_per_height;
         self.levels[lvl].bilinear(u - fast_floor(u), v - fast_floor(v))
     }
 }
@@ -215,9 +228,10 @@ mod tests {
         assert_eq!(t.sample(0.125, 0.125, 0.0), [255.0; 3]);
         assert_eq!(t.sample(1.125, 2.125, 0.0), [255.0; 3]);
         assert_eq!(t.sample(0.375, 0.125, 0.0), [0.0; 3]);
-        // A footprint of two texels reads the level whose texels average the checker.
+        // A footprint of two texels reads the level whose texels average the checker (to the
+        // nearest of the 8-bit levels).
         let m = t.sample(0.25, 0.25, 0.5);
-        assert!((m[0] - 127.5).abs() < 1e-3, "{m:?}");
+        assert!((m[0] - 127.5).abs() <= 0.5, "{m:?}");
     }
 
     #[test]

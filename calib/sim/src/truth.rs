@@ -2,9 +2,9 @@
 //! true mount, clock and intrinsics (metadata `calibd.ground_truth`, JSON under key `json`), and
 //! the nominal mounts written to `/tf_static` (the truth perturbed like a rough hand measurement).
 
-use crate::camera::Intrinsics;
 use crate::noise::{gauss_clipped, rng_for};
 use crate::scenario::ClockConfig;
+use calib_geom::camera::Intrinsics;
 use calib_geom::{pose_from_xyz_rpy, rpy_of, Pose3};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;

@@ -12,11 +12,12 @@ pub const DOOR_DEPTH: f64 = 0.03;
 const TABLE_TOP: f64 = 0.04;
 const TABLE_LEG: f64 = 0.05;
 
-/// A textured material: which texture, and how many metres one image width spans.
+/// A textured material: which texture, and how many image widths one metre spans (the
+/// reciprocal of the tile width).
 #[derive(Debug, Clone, Copy)]
 pub struct Material {
     texture: usize,
-    tile: f64,
+    per_metre: f64,
 }
 
 /// A solid axis-aligned block (door panel, box, table part) of one material.
@@ -118,7 +119,7 @@ impl World {
             };
             w.materials.push(Material {
                 texture,
-                tile: s.tile,
+                per_metre: 1.0 / s.tile,
             });
             Ok(w.materials.len() - 1)
         };
@@ -292,7 +293,8 @@ impl World {
             1 => (p.x, -p.z),
             _ => (p.x, p.y),
         };
-        self.textures[m.texture].sample(u / m.tile, v / m.tile, footprint / m.tile)
+        let k = m.per_metre;
+        self.textures[m.texture].sample(u * k, v * k, footprint * k)
     }
 
     /// The colour a camera sees at a hit: albedo lit by ambient light and the ceiling lamp

@@ -2,8 +2,8 @@
 //! land on the room's surfaces within the device noise; laser ranges match the room.
 
 use calib_sim::{
-    beam_count, render_depth, scan, time_increment, DeviceModel, Intrinsics, Rig, Route, Scenario,
-    Segment, World,
+    beam_count, render_depth, scan, time_increment, CameraRig, DeviceModel, Intrinsics, Rig, Route,
+    Scenario, Segment, World,
 };
 use calib_tape::msg::Header;
 use nalgebra::{Isometry3, Translation3, Vector3};
@@ -14,6 +14,27 @@ fn thesis() -> (Scenario, World, Route) {
     let world = World::build(&sc.room, &sc.textures).unwrap();
     let route = Route::build(&sc.route).unwrap();
     (sc, world, route)
+}
+
+/// Depth frame number `k` of `cam` at true time `t`, with the depth optical frame's true pose.
+fn depth_frame(
+    world: &World,
+    route: &Route,
+    cam: &CameraRig,
+    t: f64,
+    k: usize,
+) -> (Isometry3<f64>, Vec<u16>) {
+    let pose = route.pose_at(t) * cam.base_to_depth();
+    let mm = render_depth(
+        world,
+        &cam.device,
+        &pose,
+        &cam.depth_rays,
+        3,
+        "test.depth",
+        k as u64,
+    );
+    (pose, mm)
 }
 
 /// Fraction of valid depth pixels whose back-projection lies within the device's noise of a
@@ -35,10 +56,9 @@ fn depth_fit(
             (i % intr.width as usize) as f64,
             (i / intr.width as usize) as f64,
         );
-        let (x, y) = intr.undistort(u, v);
         let z = d as f64 / 1000.0;
         let p = pose
-            .transform_point(&(Vector3::new(x, y, 1.0) * z).into())
+            .transform_point(&(intr.pixel_ray(u, v).unwrap() * z).into())
             .coords;
         let dist = world.distance_to_surface(&p);
         // 4 σ at the worst incidence the model allows (σ grows as 1/√cos down to cos 0.3), plus rounding to mm.
@@ -62,16 +82,7 @@ fn depth_pixels_land_on_the_modelled_surfaces_within_the_noise() {
     let rig = Rig::new(&sc, Some(0.25), 3);
     for cam in &rig.cameras {
         for (k, t) in [4.0, 17.0, 29.0, 44.0].into_iter().enumerate() {
-            let pose = route.pose_at(t) * cam.base_to_depth();
-            let mm = render_depth(
-                &world,
-                &cam.device,
-                &pose,
-                &cam.depth_rays,
-                3,
-                "test.depth",
-                k as u64,
-            );
+            let (pose, mm) = depth_frame(&world, &route, cam, t, k);
             let std = |z: f64| cam.device.depth_std(z);
             let (fit, valid, median) = depth_fit(&world, &cam.device.depth, std, &mm, &pose);
             // Kinect v2 flying pixels at depth edges are the only allowed outliers.
@@ -114,16 +125,7 @@ fn kinect_flying_pixels_sit_between_foreground_and_background() {
         .unwrap();
     let mut flying = 0;
     for (k, t) in [4.0, 17.0, 29.0, 44.0, 60.0, 90.0].into_iter().enumerate() {
-        let pose = route.pose_at(t) * cam.base_to_depth();
-        let mm = render_depth(
-            &world,
-            &cam.device,
-            &pose,
-            &cam.depth_rays,
-            3,
-            "test.depth",
-            k as u64,
-        );
+        let (pose, mm) = depth_frame(&world, &route, cam, t, k);
         let clean = calib_sim::cast_image(&world, &pose, &cam.depth_rays);
         let w = cam.device.depth.width as usize;
         for (i, &d) in mm.iter().enumerate() {

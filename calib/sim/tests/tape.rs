@@ -3,10 +3,9 @@
 //! color–depth registration the device model implies.
 
 use calib_geom::{StampedPose, Trajectory};
-use calib_sim::{simulate, GroundTruth, Intrinsics, Scenario, SimOptions, World};
+use calib_sim::{simulate, Distortion, GroundTruth, Intrinsics, Scenario, SimOptions, World};
 use calib_tape::msg::{CameraInfo, DriveEvent, Image, LaserScan, Odometry, PoseStamped, TFMessage};
 use calib_tape::{topics, Tape, GROUND_TRUTH_METADATA};
-use nalgebra::Vector3;
 use std::collections::BTreeMap;
 
 fn short(
@@ -44,13 +43,8 @@ fn same_seed_same_bytes_other_seed_other_bytes() {
 
 fn intrinsics(ci: &CameraInfo) -> Intrinsics {
     Intrinsics {
-        width: ci.width,
-        height: ci.height,
-        fx: ci.k[0],
-        fy: ci.k[4],
-        cx: ci.k[2],
-        cy: ci.k[5],
-        dist: ci.d.clone().try_into().unwrap(),
+        dist: Distortion::from_opencv(&ci.d).unwrap(),
+        ..Intrinsics::pinhole(ci.width, ci.height, ci.k[0], ci.k[4], ci.k[2], ci.k[5])
     }
 }
 
@@ -262,11 +256,13 @@ fn depth_registered_into_color_with_the_tapes_frames_meets_the_rendered_color_ge
                 if mm == 0 {
                     continue;
                 }
-                let (x, y) = kd.undistort(
-                    (i % kd.width as usize) as f64,
-                    (i / kd.width as usize) as f64,
-                );
-                let p_depth = Vector3::new(x, y, 1.0) * (mm as f64 / 1000.0);
+                let ray = kd
+                    .pixel_ray(
+                        (i % kd.width as usize) as f64,
+                        (i / kd.width as usize) as f64,
+                    )
+                    .unwrap();
+                let p_depth = ray * (mm as f64 / 1000.0);
                 // The point seen in depth, in the room.
                 let seen = depth_pose.transform_point(&p_depth.into()).coords;
                 for (offset, errs) in [
@@ -282,8 +278,7 @@ fn depth_registered_into_color_with_the_tapes_frames_meets_the_rendered_color_ge
                         continue;
                     }
                     // What the color camera renders at that pixel.
-                    let (xc, yc) = kc.undistort(u, v);
-                    let ray = color_pose.rotation * Vector3::new(xc, yc, 1.0);
+                    let ray = color_pose.rotation * kc.pixel_ray(u, v).unwrap();
                     let Some(hit) = world.cast(&color_pose.translation.vector, &ray) else {
                         continue;
                     };
