@@ -310,6 +310,15 @@ impl Slam {
         }
     }
 
+    /// The camera motion from time `from` to `to` (`t_cw(to) · t_cw(from)⁻¹`) that the
+    /// constant-velocity model predicts; `None` when the last frames were not both tracked.
+    pub fn predicted_motion(&self, from: f64, to: f64) -> Option<Pose3> {
+        let (v, dt) = self.velocity?;
+        let ratio = (to - from) / dt;
+        (!self.lost && dt > 0.0 && ratio.abs() <= 4.0)
+            .then(|| unit(calib_geom::se3_exp(&(calib_geom::se3_log(&v) * ratio))))
+    }
+
     /// The map.
     pub fn map(&self) -> &Map {
         &self.map

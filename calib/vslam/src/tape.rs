@@ -29,6 +29,9 @@ pub struct TapeOptions {
     /// A color frame takes the depth frame nearest in stamp within this many seconds
     /// (default 0.04: the nearest frame of an unsynchronized 15 Hz stream is ≤ 33 ms away).
     pub pair_tolerance_s: f64,
+    /// Move each depth image to its color frame's instant with the predicted camera motion
+    /// (default true; see [`crate::depth_motion`]).
+    pub motion_compensation: bool,
 }
 
 impl Default for TapeOptions {
@@ -41,6 +44,7 @@ impl Default for TapeOptions {
                 ..Subsample::default()
             },
             pair_tolerance_s: 0.04,
+            motion_compensation: true,
         }
     }
 }
@@ -124,10 +128,12 @@ struct Input {
     color: ColorPath,
     depth: DepthPath,
     camera: calib_register::Intrinsics,
+    compensate: bool,
 }
 
 impl Input {
-    fn open(tape: &Tape, cam: &str, scale: Option<f64>) -> Result<Input> {
+    fn open(tape: &Tape, cam: &str, opts: &TapeOptions) -> Result<Input> {
+        let scale = opts.color_scale;
         let t = CameraTopics::find(tape, cam).expect("picked cameras have topics");
         let color_topic = topics::color_info(cam);
         let color_info = tape_camera::first_info(tape, &color_topic)?;
@@ -153,6 +159,7 @@ impl Input {
             topics: t,
             depth,
             camera,
+            compensate: opts.motion_compensation,
         })
     }
 
@@ -165,19 +172,29 @@ impl Input {
         })
     }
 
-    fn frame(&self, stamp: f64, color: &RawMessage, depth: &Image) -> Result<RgbdFrame> {
+    fn frame(
+        &self,
+        stamp: f64,
+        color: &RawMessage,
+        depth: &Image,
+        slam: &Slam,
+    ) -> Result<RgbdFrame> {
         let rgb = if self.topics.compressed {
             self.color.compressed(&color.decode::<CompressedImage>()?)?
         } else {
             self.color.raw(&color.decode::<Image>()?)?
         };
         let k = &self.camera;
+        let motion = self
+            .compensate
+            .then(|| slam.predicted_motion(depth.header.stamp.to_secs_f64(), stamp))
+            .flatten();
         Ok(RgbdFrame {
             stamp,
             width: k.width,
             height: k.height,
             color: rgb,
-            depth_m: self.depth.metres(depth)?,
+            depth_m: self.depth.metres(depth, k, motion.as_ref())?,
             intrinsics: Intrinsics {
                 fx: k.fx,
                 fy: k.fy,
@@ -198,7 +215,7 @@ pub fn run_tape(
 ) -> Result<CameraRun> {
     let tape = Tape::open(path)?;
     let cam = pick_camera(&tape, opts)?;
-    let input = Input::open(&tape, &cam, opts.color_scale)?;
+    let input = Input::open(&tape, &cam, opts)?;
     let total = tape
         .topics()
         .iter()
@@ -233,7 +250,8 @@ pub fn run_tape(
                 unpaired += 1;
                 continue;
             };
-            slam.track(&input.frame(stamp, &color, &depth)?)?;
+            let frame = input.frame(stamp, &color, &depth, &slam)?;
+            slam.track(&frame)?;
             fed += 1;
         }
     }

@@ -270,8 +270,9 @@ impl DepthPath {
         })
     }
 
-    /// Depth in metres (0 = invalid) per SLAM-camera pixel.
-    pub fn metres(&self, msg: &Image) -> Result<Vec<f32>> {
+    /// Depth in metres (0 = invalid) per SLAM-camera pixel of the SLAM camera `k`, moved by
+    /// `motion` (the camera's predicted motion from the depth's stamp to the color's) if given.
+    pub fn metres(&self, msg: &Image, k: &Intrinsics, motion: Option<&Pose3>) -> Result<Vec<f32>> {
         let (topic, expect) = match self {
             DepthPath::Raw { topic, reg } => (topic, reg.model().depth),
             DepthPath::Registered { topic, source, .. } => (topic, *source),
@@ -294,16 +295,19 @@ impl DepthPath {
                 ),
             ));
         }
-        let out = match self {
+        let mut out = match self {
             DepthPath::Raw { reg, .. } => {
                 let mut out = reg.blank_output();
                 reg.register_into(&img, &mut out)?;
                 reg.filter_occluded(&mut out, OCCLUSION_TOLERANCE);
-                crate::depth_fill::fill_holes(&mut out, FILL_TOLERANCE);
                 out
             }
             DepthPath::Registered { maps, .. } => resample(&img, maps)?,
         };
+        if let Some(m) = motion {
+            out = crate::depth_motion::moved(&out, k, m);
+        }
+        crate::depth_fill::fill_holes(&mut out, FILL_TOLERANCE);
         Ok(out.data.iter().map(|&mm| mm as f32 * 1e-3).collect())
     }
 }

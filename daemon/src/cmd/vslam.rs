@@ -90,6 +90,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             color_scale: args.color_scale,
             subsample: args.subsample(defaults.subsample.every),
             pair_tolerance_s: args.pair_tolerance.unwrap_or(defaults.pair_tolerance_s),
+            ..defaults.clone()
         };
         let bar = if args.quiet {
             ProgressBar::hidden()
