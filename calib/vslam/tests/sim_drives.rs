@@ -1,0 +1,154 @@
+//! calib-vslam on simulated drives: keyframe trajectories of both camera models against the
+//! truth on the tape, and honest "lost" in the featureless room.
+
+use calib_geom::{StampedPose, Trajectory};
+use calib_metrics::{ate, rpe, AteConfig, RpeConfig, SyncConfig};
+use calib_sim::{simulate, GroundTruth, Scenario, SimOptions};
+use calib_tape::{topics, trajectory::read_trajectory, Tape, GROUND_TRUTH_METADATA};
+use calib_vslam::{run_tape, CameraRun, SlamConfig, TapeOptions, TrackState};
+use std::path::{Path, PathBuf};
+
+/// Simulates the first `seconds` of a built-in scenario, cameras as the scenario has them
+/// (Kinect v2 1920×1080 JPEG, which the SLAM reads at 960×540; Xtion 640×480 rgb8).
+fn drive(name: &str, scenario: &str, seconds: f64) -> PathBuf {
+    let dir = calib_testdata::scratch(name);
+    let out = dir.join("drive.mcap");
+    let sc = Scenario::builtin(scenario).unwrap();
+    let opts = SimOptions {
+        seed: 3,
+        duration: Some(seconds),
+        ..SimOptions::default()
+    };
+    simulate(&sc, &opts, &out, &mut |_| {}).unwrap();
+    out
+}
+
+/// The true trajectory of `cam`'s color optical frame, on the camera's clock (stamp = true
+/// capture time + the camera's clock offset), so it pairs with the SLAM's color stamps.
+fn truth(tape: &Path, cam: &str) -> Trajectory {
+    let tape = Tape::open(tape).unwrap();
+    let gt = GroundTruth::from_metadata(tape.metadata(GROUND_TRUTH_METADATA).unwrap()).unwrap();
+    let offset = gt.clocks[cam].offset;
+    let t = read_trajectory(&tape, &topics::gt_camera_pose(cam)).unwrap();
+    Trajectory::from_unordered(
+        t.poses()
+            .iter()
+            .map(|p| StampedPose {
+                t: p.t + offset,
+                pose: p.pose,
+            })
+            .collect(),
+    )
+}
+
+fn run(tape: &Path, cam: &str) -> CameraRun {
+    let opts = TapeOptions {
+        camera: cam.into(),
+        ..TapeOptions::default()
+    };
+    run_tape(tape, &opts, SlamConfig::default(), &mut |_, _| {}).unwrap()
+}
+
+/// Keyframe ATE (SE(3) alignment) and RPE between consecutive keyframes, metres and degrees.
+fn errors(reference: &Trajectory, est: &Trajectory) -> (f64, f64, f64, usize) {
+    let sync = SyncConfig {
+        max_diff: 0.002,
+        ..SyncConfig::default()
+    };
+    let a = ate(
+        reference,
+        est,
+        &AteConfig {
+            sync,
+            ..AteConfig::default()
+        },
+    )
+    .unwrap();
+    let r = rpe(
+        reference,
+        est,
+        &RpeConfig {
+            sync,
+            ..RpeConfig::default()
+        },
+    )
+    .unwrap();
+    (
+        a.translation.rmse,
+        r.translation.rmse,
+        r.rotation_deg.rmse,
+        a.translation.count,
+    )
+}
+
+fn count(run: &CameraRun, s: TrackState) -> usize {
+    run.tracking.frames.iter().filter(|r| r.state == s).count()
+}
+
+fn report(cam: &str, run: &CameraRun, e: (f64, f64, f64, usize)) {
+    eprintln!(
+        "{cam}: {} read, {} fed, {} lost, {} relocalized, {} keyframes ({} matched); ATE {:.2} mm, RPE {:.2} mm / {:.3}°",
+        run.frames_read,
+        run.frames_fed,
+        count(run, TrackState::Lost),
+        count(run, TrackState::Relocalized),
+        run.keyframes.len(),
+        e.3,
+        e.0 * 1e3,
+        e.1 * 1e3,
+        e.2
+    );
+}
+
+#[test]
+fn thesis_drive_keyframes_of_both_cameras_meet_the_truth() {
+    let tape = drive("vslam_sim_thesis", "thesis", 25.0);
+    // Measured (seed 3, first 25 s: the straight and most of the first circle, every 2nd frame):
+    // Kinect v2 at 960×540 ATE 6.3 mm, RPE 9.7 mm / 0.16° per keyframe step; Xtion ATE 8.4 mm,
+    // RPE 3.3 mm / 0.13°; no frame lost.
+    for (cam, max_ate, max_rpe) in [("kinect2", 0.008, 0.012), ("xtion", 0.010, 0.0045)] {
+        let run = run(&tape, cam);
+        let reference = truth(&tape, cam);
+        let e = errors(&reference, &run.keyframes);
+        report(cam, &run, e);
+        assert_eq!(count(&run, TrackState::Lost), 0, "{cam}");
+        assert!(e.3 >= 8, "{cam}: {} keyframes matched", e.3);
+        assert!(e.0 < max_ate, "{cam}: keyframe ATE {} m", e.0);
+        assert!(
+            e.1 < max_rpe && e.2 < 0.25,
+            "{cam}: keyframe RPE {} m {}°",
+            e.1,
+            e.2
+        );
+    }
+}
+
+#[test]
+fn featureless_room_is_reported_lost_not_invented() {
+    let tape = drive("vslam_sim_featureless", "featureless", 12.0);
+    for cam in ["kinect2", "xtion"] {
+        let run = run(&tape, cam);
+        let reference = truth(&tape, cam);
+        let tracked = run.frames.len();
+        eprintln!(
+            "{cam}: {} fed, {} uninitialized, {} lost, {} tracked, {} keyframes",
+            run.frames_fed,
+            count(&run, TrackState::Uninitialized),
+            count(&run, TrackState::Lost),
+            tracked,
+            run.keyframes.len()
+        );
+        if tracked >= 3 {
+            report(cam, &run, errors(&reference, &run.frames));
+        }
+        // Measured (seed 3, 12 s): every frame uninitialized, no pose, for both cameras.
+        assert!(run.frames_fed >= 80, "{cam}: {} frames fed", run.frames_fed);
+        assert_eq!(tracked, 0, "{cam}: poses invented in a featureless room");
+        assert!(run.keyframes.is_empty(), "{cam}");
+        assert!(run
+            .tracking
+            .frames
+            .iter()
+            .all(|r| matches!(r.state, TrackState::Uninitialized | TrackState::Lost)));
+    }
+}
