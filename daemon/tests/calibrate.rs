@@ -38,7 +38,7 @@ fn calibrate_writes_and_prints_the_extrinsics_schema() {
         "-o",
         &s(&out),
         "--camera",
-        "xtion",
+        "kinect2",
         "--json",
     ]);
     let v: serde_json::Value = serde_json::from_str(&printed).expect("--json prints JSON");
@@ -46,7 +46,7 @@ fn calibrate_writes_and_prints_the_extrinsics_schema() {
         serde_json::from_str(&std::fs::read_to_string(out.join("extrinsics.json")).unwrap())
             .unwrap();
     assert_eq!(v, written);
-    let c = &v["cameras"]["xtion"];
+    let c = &v["cameras"]["kinect2"];
     let mut keys: Vec<&str> = c.as_object().unwrap().keys().map(String::as_str).collect();
     keys.sort();
     assert_eq!(
@@ -67,7 +67,7 @@ fn calibrate_writes_and_prints_the_extrinsics_schema() {
     );
     assert_eq!(
         (c["parent"].as_str(), c["child"].as_str()),
-        (Some("base_link"), Some("xtion_link"))
+        (Some("base_link"), Some("kinect2_link"))
     );
     assert_eq!(c["xyz_m"].as_array().unwrap().len(), 3);
     assert!(c["stddev"]["xyz_m"].is_array() && c["stddev"]["rpy_deg"].is_array());
@@ -80,17 +80,17 @@ fn calibrate_writes_and_prints_the_extrinsics_schema() {
     );
     assert!(c["xyz_m"][0].is_null() && c["quaternion_xyzw"].is_null());
     // The tape is simulated: the truth error is there, with the same shape.
-    let e = &v["ground_truth_error"]["xtion"];
+    let e = &v["ground_truth_error"]["kinect2"];
     assert!(e["xyz_m"].is_array() && e["rpy_deg"].is_array() && e.get("time_offset_s").is_some());
     for f in [
         "extrinsics.yaml",
         "extrinsics.urdf.xacro",
         "report.json",
         "slam2d/trajectory.tum",
-        "vslam/xtion/frames.tum",
+        "vslam/kinect2/frames.tum",
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
     let urdf = std::fs::read_to_string(out.join("extrinsics.urdf.xacro")).unwrap();
-    assert!(urdf.contains("<!-- xtion: not determined"), "{urdf}");
+    assert!(urdf.contains("<!-- kinect2: not determined"), "{urdf}");
 }

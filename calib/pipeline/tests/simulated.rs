@@ -86,14 +86,14 @@ const RP_BOUND_DEG: f64 = 0.5;
 #[test]
 fn straight_and_spin_drives_are_refused_with_the_reason() {
     let cfg = CalibrateConfig {
-        cameras: vec!["xtion".into()],
+        cameras: vec!["kinect2".into()],
         ..CalibrateConfig::default()
     };
     for (scenario, why) in [("straight", "straight"), ("spin", "spot")] {
         let text = format!("extends = \"{scenario}\"\nname = \"{scenario}_test\"\n");
         let tape = common::drive(&format!("pipeline_{scenario}"), &text, 1, Some(0.25));
         let cal = calibrate(&tape, &cfg, &Silent).expect("calibrate");
-        let c = &cal.extrinsics.cameras["xtion"];
+        let c = &cal.extrinsics.cameras["kinect2"];
         eprintln!("{scenario}: {:?} {}", c.verdict, c.reason);
         assert_eq!(c.verdict, Verdict::Refused, "{scenario}");
         assert!(c.reason.contains(why), "{scenario}: {}", c.reason);
