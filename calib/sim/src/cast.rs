@@ -6,7 +6,7 @@
 
 use crate::render::Rect;
 use crate::world::{Hit, World};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// Pixels per tile of a row: blocks are tested on the tiles their rectangle overlaps.
 pub(crate) const TILE: usize = 32;
@@ -94,6 +94,20 @@ impl RowCast {
         }
     }
 
+    /// Sets the directions to `rot · (x, y, 1)` for the keys' normalized coordinates (the same
+    /// sums, in the same order, as nalgebra's matrix–vector product).
+    pub fn rotate(&mut self, rot: &Matrix3<f64>, keys: &RowKeys) {
+        let n = keys.x.len();
+        self.resize(n);
+        let (xs, ys) = (&keys.x[..n], &keys.y[..n]);
+        for (k, dir) in self.dir.iter_mut().enumerate() {
+            let (a, b, c) = (rot[(k, 0)], rot[(k, 1)], rot[(k, 2)]);
+            for ((d, &x), &y) in dir[..n].iter_mut().zip(xs).zip(ys) {
+                *d = x * a + y * b + c;
+            }
+        }
+    }
+
     /// Direction of ray `i`.
     #[inline]
     pub fn dir_at(&self, i: usize) -> Vector3<f64> {
@@ -125,6 +139,36 @@ impl RowCast {
         keys: &RowKeys,
         candidates: impl IntoIterator<Item = (usize, Rect)>,
     ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.cast_avx2(world, origin, keys, candidates) };
+        }
+        self.cast_any(world, origin, keys, candidates)
+    }
+
+    /// [`RowCast::cast`] compiled for AVX2: the same operations in wider registers, so the same
+    /// bits (no fused multiply-adds).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn cast_avx2(
+        &mut self,
+        world: &World,
+        origin: &Vector3<f64>,
+        keys: &RowKeys,
+        candidates: impl IntoIterator<Item = (usize, Rect)>,
+    ) {
+        self.cast_any(world, origin, keys, candidates)
+    }
+
+    #[inline(always)]
+    fn cast_any(
+        &mut self,
+        world: &World,
+        origin: &Vector3<f64>,
+        keys: &RowKeys,
+        candidates: impl IntoIterator<Item = (usize, Rect)>,
+    ) {
         if (0..3).any(|k| !(origin[k] >= 0.0 && origin[k] <= world.size[k])) {
             self.t.fill(f64::NAN);
             return;
@@ -149,6 +193,7 @@ impl RowCast {
     }
 
     /// The exit through the room's inner faces, for every ray.
+    #[inline(always)]
     fn room(&mut self, world: &World, origin: &Vector3<f64>) {
         let hi: [f64; 3] = std::array::from_fn(|k| world.size[k] - origin[k]);
         let lo: [f64; 3] = std::array::from_fn(|k| -origin[k]);
@@ -194,6 +239,7 @@ impl RowCast {
 
     /// The slab test of one block (corners `lo`, `hi` relative to the origin) on the rays of
     /// `span` whose keys lie in `rect`.
+    #[inline(always)]
     fn slab(
         &mut self,
         span: std::ops::Range<usize>,

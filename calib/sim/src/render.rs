@@ -176,19 +176,15 @@ pub(crate) fn cast_rows<T: Send + Copy + Default>(
 ) -> Vec<T> {
     let candidates = cull(world, pose, &table.bounds);
     let origin = pose.translation.vector;
-    let rot = pose.rotation.to_rotation_matrix();
+    let rot = pose.rotation.to_rotation_matrix().into_inner();
     let w = table.intr.width as usize;
     let mut out = vec![T::default(); table.rays.len()];
     out.par_chunks_mut(w).enumerate().for_each_init(
         <(RowCast, RowCast)>::default,
         |(cast, spare), (row, out)| {
-            cast.aim(w, table.row(row).iter().map(|r| rot * r));
-            cast.cast(
-                world,
-                &origin,
-                &table.keys(row),
-                table.in_row(&candidates, row),
-            );
+            let keys = table.keys(row);
+            cast.rotate(&rot, &keys);
+            cast.cast(world, &origin, &keys, table.in_row(&candidates, row));
             row_fn(row, cast, spare, out);
         },
     );

@@ -28,8 +28,15 @@ fn short(
 
 #[test]
 fn same_seed_same_bytes_other_seed_other_bytes() {
-    let (a, _) = short(7, "sim_determinism_a", Some(1.2));
-    let (b, _) = short(7, "sim_determinism_b", Some(1.2));
+    // One run on three threads, one on a single thread: scheduling must not change a byte.
+    let pool = |n: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+    };
+    let (a, _) = pool(3).install(|| short(7, "sim_determinism_a", Some(1.2)));
+    let (b, _) = pool(1).install(|| short(7, "sim_determinism_b", Some(1.2)));
     let (c, _) = short(8, "sim_determinism_c", Some(1.2));
     let (a, b, c) = (
         std::fs::read(a).unwrap(),
@@ -37,7 +44,7 @@ fn same_seed_same_bytes_other_seed_other_bytes() {
         std::fs::read(c).unwrap(),
     );
     assert!(a.len() > 100_000);
-    assert!(a == b, "two runs with seed 7 differ");
+    assert!(a == b, "two runs with seed 7 (3 threads, 1 thread) differ");
     assert!(a != c, "seeds 7 and 8 gave the same tape");
 }
 
