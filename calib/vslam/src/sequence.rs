@@ -72,7 +72,7 @@ impl Gate {
     pub fn admit(&mut self, stamp: f64, slam: &Slam) -> bool {
         let i = self.seen;
         self.seen += 1;
-        if i % self.sub.every != 0 {
+        if !i.is_multiple_of(self.sub.every) {
             return false;
         }
         let moved = self.skipped >= self.sub.max_skip || predicted_enough(&self.sub, stamp, slam);
