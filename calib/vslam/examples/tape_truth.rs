@@ -1,10 +1,9 @@
 //! Runs the SLAM over one camera of a simulated tape and measures it against the truth on the
 //! tape: `cargo run --example tape_truth -- TAPE CAMERA [EVERY] [MIN_TRANSLATION_M] [MIN_ROTATION_DEG] [MAX_FRAMES]`.
 
-use calib_geom::{StampedPose, Trajectory};
-use calib_metrics::{ate, rpe, AteConfig, RpeConfig, SyncConfig};
-use calib_sim::GroundTruth;
-use calib_tape::{topics, trajectory::read_trajectory, Tape, GROUND_TRUTH_METADATA};
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use calib_vslam::sequence::Subsample;
 use calib_vslam::{run_tape, SlamConfig, TapeOptions, TrackState};
 use std::path::Path;
@@ -32,24 +31,7 @@ fn main() {
     };
     let run = run_tape(path, &opts, cfg, &mut |_, _| {}).unwrap();
     let cpu = calib_testdata::cpu_seconds() - cpu0;
-    let tape = Tape::open(path).unwrap();
-    let gt = GroundTruth::from_metadata(tape.metadata(GROUND_TRUTH_METADATA).unwrap()).unwrap();
-    let offset = gt.clocks[cam].offset;
-    let truth = Trajectory::from_unordered(
-        read_trajectory(&tape, &topics::gt_camera_pose(cam))
-            .unwrap()
-            .poses()
-            .iter()
-            .map(|p| StampedPose {
-                t: p.t + offset,
-                pose: p.pose,
-            })
-            .collect(),
-    );
-    let sync = SyncConfig {
-        max_diff: 0.002,
-        ..SyncConfig::default()
-    };
+    let truth = common::truth(path, cam);
     let count = |s: TrackState| run.tracking.frames.iter().filter(|r| r.state == s).count();
     println!(
         "{cam} {}x{}: {} read, {} fed, {} lost, {} relocalized, {} keyframes; {:.1} CPU-s ({:.1} ms per fed frame)",
@@ -64,24 +46,7 @@ fn main() {
         cpu * 1e3 / run.frames_fed.max(1) as f64
     );
     for (name, est) in [("keyframes", &run.keyframes), ("frames", &run.frames)] {
-        let e = ate(
-            &truth,
-            est,
-            &AteConfig {
-                sync,
-                ..AteConfig::default()
-            },
-        )
-        .unwrap();
-        let r = rpe(
-            &truth,
-            est,
-            &RpeConfig {
-                sync,
-                ..RpeConfig::default()
-            },
-        )
-        .unwrap();
+        let (e, r) = common::measure(&truth, est);
         println!(
             "{name}: n {} ATE rmse {:.2} mm max {:.2} mm, {:.3}°; RPE rmse {:.2} mm max {:.2} mm, {:.3}° max {:.3}°",
             e.translation.count,

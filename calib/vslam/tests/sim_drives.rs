@@ -1,10 +1,10 @@
 //! calib-vslam on simulated drives: keyframe trajectories of both camera models against the
 //! truth on the tape, and honest "lost" in the featureless room.
 
-use calib_geom::{StampedPose, Trajectory};
-use calib_metrics::{ate, rpe, AteConfig, RpeConfig, SyncConfig};
-use calib_sim::{simulate, GroundTruth, Scenario, SimOptions};
-use calib_tape::{topics, trajectory::read_trajectory, Tape, GROUND_TRUTH_METADATA};
+mod common;
+
+use calib_geom::Trajectory;
+use calib_sim::{simulate, Scenario, SimOptions};
 use calib_vslam::{run_tape, CameraRun, SlamConfig, TapeOptions, TrackState};
 use std::path::{Path, PathBuf};
 
@@ -23,24 +23,6 @@ fn drive(name: &str, scenario: &str, seconds: f64) -> PathBuf {
     out
 }
 
-/// The true trajectory of `cam`'s color optical frame, on the camera's clock (stamp = true
-/// capture time + the camera's clock offset), so it pairs with the SLAM's color stamps.
-fn truth(tape: &Path, cam: &str) -> Trajectory {
-    let tape = Tape::open(tape).unwrap();
-    let gt = GroundTruth::from_metadata(tape.metadata(GROUND_TRUTH_METADATA).unwrap()).unwrap();
-    let offset = gt.clocks[cam].offset;
-    let t = read_trajectory(&tape, &topics::gt_camera_pose(cam)).unwrap();
-    Trajectory::from_unordered(
-        t.poses()
-            .iter()
-            .map(|p| StampedPose {
-                t: p.t + offset,
-                pose: p.pose,
-            })
-            .collect(),
-    )
-}
-
 fn run(tape: &Path, cam: &str) -> CameraRun {
     let opts = TapeOptions {
         camera: cam.into(),
@@ -51,28 +33,7 @@ fn run(tape: &Path, cam: &str) -> CameraRun {
 
 /// Keyframe ATE (SE(3) alignment) and RPE between consecutive keyframes, metres and degrees.
 fn errors(reference: &Trajectory, est: &Trajectory) -> (f64, f64, f64, usize) {
-    let sync = SyncConfig {
-        max_diff: 0.002,
-        ..SyncConfig::default()
-    };
-    let a = ate(
-        reference,
-        est,
-        &AteConfig {
-            sync,
-            ..AteConfig::default()
-        },
-    )
-    .unwrap();
-    let r = rpe(
-        reference,
-        est,
-        &RpeConfig {
-            sync,
-            ..RpeConfig::default()
-        },
-    )
-    .unwrap();
+    let (a, r) = common::measure(reference, est);
     (
         a.translation.rmse,
         r.translation.rmse,
@@ -108,7 +69,7 @@ fn thesis_drive_keyframes_of_both_cameras_meet_the_truth() {
     // RPE 3.3 mm / 0.13°; no frame lost.
     for (cam, max_ate, max_rpe) in [("kinect2", 0.008, 0.012), ("xtion", 0.010, 0.0045)] {
         let run = run(&tape, cam);
-        let reference = truth(&tape, cam);
+        let reference = common::truth(&tape, cam);
         let e = errors(&reference, &run.keyframes);
         report(cam, &run, e);
         assert_eq!(count(&run, TrackState::Lost), 0, "{cam}");
@@ -128,7 +89,7 @@ fn featureless_room_is_reported_lost_not_invented() {
     let tape = drive("vslam_sim_featureless", "featureless", 12.0);
     for cam in ["kinect2", "xtion"] {
         let run = run(&tape, cam);
-        let reference = truth(&tape, cam);
+        let reference = common::truth(&tape, cam);
         let tracked = run.frames.len();
         eprintln!(
             "{cam}: {} fed, {} uninitialized, {} lost, {} tracked, {} keyframes",

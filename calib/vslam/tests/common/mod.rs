@@ -1,0 +1,53 @@
+//! Measuring a tape pass against the simulator's truth (shared by the tests and the
+//! `tape_truth` example).
+
+use calib_geom::{StampedPose, Trajectory};
+use calib_metrics::{ate, rpe, AteConfig, AteReport, RpeConfig, RpeReport, SyncConfig};
+use calib_sim::GroundTruth;
+use calib_tape::{topics, trajectory::read_trajectory, Tape, GROUND_TRUTH_METADATA};
+use std::path::Path;
+
+/// The true trajectory of `cam`'s color optical frame, on the camera's clock (stamp = true
+/// capture time + the camera's clock offset), so it pairs with the SLAM's color stamps.
+pub fn truth(tape: &Path, cam: &str) -> Trajectory {
+    let tape = Tape::open(tape).unwrap();
+    let gt = GroundTruth::from_metadata(tape.metadata(GROUND_TRUTH_METADATA).unwrap()).unwrap();
+    let offset = gt.clocks[cam].offset;
+    let t = read_trajectory(&tape, &topics::gt_camera_pose(cam)).unwrap();
+    Trajectory::from_unordered(
+        t.poses()
+            .iter()
+            .map(|p| StampedPose {
+                t: p.t + offset,
+                pose: p.pose,
+            })
+            .collect(),
+    )
+}
+
+/// ATE (SE(3) alignment) and RPE between consecutive poses, pairs within 2 ms.
+pub fn measure(reference: &Trajectory, est: &Trajectory) -> (AteReport, RpeReport) {
+    let sync = SyncConfig {
+        max_diff: 0.002,
+        ..SyncConfig::default()
+    };
+    let a = ate(
+        reference,
+        est,
+        &AteConfig {
+            sync,
+            ..AteConfig::default()
+        },
+    )
+    .unwrap();
+    let r = rpe(
+        reference,
+        est,
+        &RpeConfig {
+            sync,
+            ..RpeConfig::default()
+        },
+    )
+    .unwrap();
+    (a, r)
+}
