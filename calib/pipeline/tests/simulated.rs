@@ -76,12 +76,16 @@ fn one_lap_of_the_thesis_drive_against_the_truth() {
     );
 }
 
-/// Bounds measured on this drive (docs/benchmarks.md), with margin.
-const XY_BOUND_M: f64 = 0.05;
-const YAW_BOUND_DEG: f64 = 1.0;
-const DT_BOUND_S: f64 = 0.02;
-const Z_BOUND_M: f64 = 0.02;
-const RP_BOUND_DEG: f64 = 0.5;
+/// Bounds from the measured errors on this drive (seed 2, 2026-12-13, docs/benchmarks.md) with
+/// about 1.5× margin. Measured: x/y 1.8 cm (Kinect) and 1.2 cm (Xtion), yaw 0.23° and 0.03°,
+/// time offset 21 ms and 7 ms, Xtion height 0.03 mm and roll/pitch 0.005° from the floor. The
+/// x/y and time-offset errors come from the visual SLAM (pass 2 on the reference camera
+/// trajectories is within 0.5 cm and 2 ms); tighten these as it improves.
+const XY_BOUND_M: f64 = 0.03;
+const YAW_BOUND_DEG: f64 = 0.4;
+const DT_BOUND_S: f64 = 0.035;
+const Z_BOUND_M: f64 = 0.005;
+const RP_BOUND_DEG: f64 = 0.05;
 
 #[test]
 fn straight_and_spin_drives_are_refused_with_the_reason() {
