@@ -1,11 +1,12 @@
 //! The SLAM over the real 7-Scenes RedKitchen frames against their reference poses:
 //! `cargo run --example seven_scenes -- [FRAMES] [EVERY]` (default 1000, 1).
 
-use calib_geom::{StampedPose, Trajectory};
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use calib_metrics::{ate, rpe, AteConfig, RpeConfig};
-use calib_vslam::dataset::SevenScenes;
 use calib_vslam::output::{frame_trajectory, keyframe_trajectory};
-use calib_vslam::{Slam, SlamConfig, TrackState};
+use calib_vslam::{SlamConfig, TrackState};
 
 fn main() {
     let a: Vec<usize> = std::env::args()
@@ -16,22 +17,9 @@ fn main() {
         a.first().copied().unwrap_or(1000),
         a.get(1).copied().unwrap_or(1),
     );
-    let Some(dir) = calib_testdata::shared("rgbd/7scenes-redkitchen", "example_seven_scenes")
-    else {
+    let Some((slam, reference)) = common::seven_scenes(n, every, SlamConfig::default()) else {
         return;
     };
-    let seq = SevenScenes::open(&dir).unwrap();
-    let mut slam = Slam::new(SlamConfig::default());
-    let mut reference = Vec::new();
-    for i in (0..n.min(seq.len)).step_by(every) {
-        let f = seq.frame(i).unwrap();
-        slam.track(&f).unwrap();
-        reference.push(StampedPose {
-            t: f.stamp,
-            pose: seq.pose(i).unwrap(),
-        });
-    }
-    let reference = Trajectory::new(reference).unwrap();
     let count = |s: TrackState| slam.records().iter().filter(|r| r.state == s).count();
     println!(
         "{} frames: {} lost, {} relocalized, {} keyframes",

@@ -31,6 +31,19 @@ fn main() {
     };
     let run = run_tape(path, &opts, cfg, &mut |_, _| {}).unwrap();
     let cpu = calib_testdata::cpu_seconds() - cpu0;
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(0.0)
+    };
+    let t = &run.timings;
+    let mapping: Vec<f64> = t.iter().map(|x| x.map_ms).filter(|&m| m > 0.0).collect();
+    println!(
+        "median wall ms per frame: input {:.1}, extract {:.1}, track {:.1}; mapping {:.1} ms per keyframe (mean)",
+        median(run.input_ms.clone()),
+        median(t.iter().map(|x| x.extract_ms).collect()),
+        median(t.iter().map(|x| x.track_ms).collect()),
+        mapping.iter().sum::<f64>() / mapping.len().max(1) as f64
+    );
     let truth = common::truth(path, cam);
     let count = |s: TrackState| run.tracking.frames.iter().filter(|r| r.state == s).count();
     println!(

@@ -5,7 +5,7 @@ use crate::frame::{Intrinsics, RgbdFrame};
 use crate::output::{self, Tracking};
 use crate::pairing::Pairer;
 use crate::sequence::{Gate, Subsample};
-use crate::slam::{Slam, SlamConfig};
+use crate::slam::{FrameTiming, Slam, SlamConfig};
 use crate::tape_camera::{self, CameraTopics};
 use crate::tape_images::{slam_camera, ColorPath, DepthPath};
 use crate::{Result, VslamError};
@@ -75,6 +75,11 @@ pub struct CameraRun {
     pub height: u32,
     /// Its intrinsics.
     pub intrinsics: Intrinsics,
+    /// Wall time per frame fed: decoding and registering its images, milliseconds (for
+    /// benchmarks; not deterministic, not part of any output).
+    pub input_ms: Vec<f64>,
+    /// Wall time per frame fed inside the SLAM (extraction, tracking, mapping).
+    pub timings: Vec<FrameTiming>,
 }
 
 /// Cameras on the tape with both a color and a depth stream, sorted by name.
@@ -227,6 +232,7 @@ pub fn run_tape(
     let (mut read, mut fed, mut unpaired) = (0, 0, 0);
     let mut messages = tape.messages(&[&input.topics.color, &input.topics.depth])?;
     let mut end = false;
+    let mut input_ms = Vec::new();
     while !end && !gate.done() {
         match messages.next() {
             Some(m) => {
@@ -250,7 +256,9 @@ pub fn run_tape(
                 unpaired += 1;
                 continue;
             };
+            let clock = std::time::Instant::now();
             let frame = input.frame(stamp, &color, &depth, &slam)?;
+            input_ms.push(clock.elapsed().as_secs_f64() * 1e3);
             slam.track(&frame)?;
             fed += 1;
         }
@@ -272,6 +280,8 @@ pub fn run_tape(
             cy: input.camera.cy,
         },
         topics: input.topics,
+        input_ms,
+        timings: slam.timings().to_vec(),
     })
 }
 

@@ -1,28 +1,12 @@
 //! The full SLAM on the real 7-Scenes RedKitchen sequence (Kinect v1, KinectFusion reference).
 
-use calib_geom::{StampedPose, Trajectory};
+mod common;
+
 use calib_metrics::{ate, rpe, AteConfig, RpeConfig};
-use calib_vslam::dataset::SevenScenes;
 use calib_vslam::output::{frame_trajectory, keyframe_trajectory, write_outputs};
 use calib_vslam::{Slam, SlamConfig, TrackState};
 
-/// Runs the SLAM over the first `n` frames, every `step`-th.
-fn run(n: usize, step: usize, cfg: SlamConfig) -> Option<(Slam, Trajectory)> {
-    let dir = calib_testdata::shared("rgbd/7scenes-redkitchen", "seven_scenes_slam")?;
-    let seq = SevenScenes::open(&dir).unwrap();
-    assert_eq!(seq.len, 1000, "frames in the folder");
-    let mut slam = Slam::new(cfg);
-    let mut reference = Vec::new();
-    for i in (0..n.min(seq.len)).step_by(step) {
-        let f = seq.frame(i).unwrap();
-        slam.track(&f).unwrap();
-        reference.push(StampedPose {
-            t: f.stamp,
-            pose: seq.pose(i).unwrap(),
-        });
-    }
-    Some((slam, Trajectory::new(reference).unwrap()))
-}
+use common::seven_scenes as run;
 
 #[test]
 fn redkitchen_300_frames_tracks_with_centimetre_ate() {

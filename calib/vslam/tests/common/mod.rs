@@ -1,10 +1,13 @@
 //! Measuring a tape pass against the simulator's truth (shared by the tests and the
-//! `tape_truth` example).
+//! examples).
+#![allow(dead_code)] // each test binary uses its part
 
 use calib_geom::{StampedPose, Trajectory};
 use calib_metrics::{ate, rpe, AteConfig, AteReport, RpeConfig, RpeReport, SyncConfig};
 use calib_sim::GroundTruth;
 use calib_tape::{topics, trajectory::read_trajectory, Tape, GROUND_TRUTH_METADATA};
+use calib_vslam::dataset::SevenScenes;
+use calib_vslam::{Slam, SlamConfig};
 use std::path::Path;
 
 /// The true trajectory of `cam`'s color optical frame, on the camera's clock (stamp = true
@@ -50,4 +53,23 @@ pub fn measure(reference: &Trajectory, est: &Trajectory) -> (AteReport, RpeRepor
     )
     .unwrap();
     (a, r)
+}
+
+/// Runs the SLAM over the first `n` real 7-Scenes RedKitchen frames, every `step`-th; with
+/// the reference poses (`None`, loudly, when the shared data is absent).
+pub fn seven_scenes(n: usize, step: usize, cfg: SlamConfig) -> Option<(Slam, Trajectory)> {
+    let dir = calib_testdata::shared("rgbd/7scenes-redkitchen", "seven_scenes_slam")?;
+    let seq = SevenScenes::open(&dir).unwrap();
+    assert_eq!(seq.len, 1000, "frames in the folder");
+    let mut slam = Slam::new(cfg);
+    let mut reference = Vec::new();
+    for i in (0..n.min(seq.len)).step_by(step) {
+        let f = seq.frame(i).unwrap();
+        slam.track(&f).unwrap();
+        reference.push(StampedPose {
+            t: f.stamp,
+            pose: seq.pose(i).unwrap(),
+        });
+    }
+    Some((slam, Trajectory::new(reference).unwrap()))
 }
