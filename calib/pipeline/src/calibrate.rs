@@ -179,6 +179,14 @@ pub fn calibrate_with(
         });
         timings.align_s.insert(cam.name.clone(), align_s);
         let ext = match &aligned {
+            Ok(a) if a.mount.drive.coverage < cfg.min_tracked_share => refused(
+                cam,
+                &format!(
+                    "the camera trajectory covers only {:.0} % of the drive: {}",
+                    100.0 * a.mount.drive.coverage,
+                    a.mount.reason
+                ),
+            ),
             Ok(a) => a.extrinsics(cam),
             Err(e) => refused(cam, e),
         };

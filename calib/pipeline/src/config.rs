@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::{PipelineError, Result};
 
 /// Everything a calibration run can be told. `CalibrateConfig::default()` is the recommended setting.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CalibrateConfig {
     /// Cameras to calibrate (default empty: every camera on the tape).
@@ -24,6 +24,9 @@ pub struct CalibrateConfig {
     pub floor: FloorPass,
     /// Pass 2: the aligner (calib-align's settings; `height_m` is set per camera).
     pub align: AlignConfig,
+    /// A camera whose trajectory covers less than this share of the drive is refused rather
+    /// than reported weak (default 0.5): its numbers rest on too little of the drive.
+    pub min_tracked_share: f64,
 }
 
 /// One camera's settings.
@@ -98,6 +101,20 @@ impl Default for FloorPass {
             max_points: 60_000,
             max_tilt_from_nominal_deg: 10.0,
             max_height_from_nominal_m: 0.3,
+        }
+    }
+}
+
+impl Default for CalibrateConfig {
+    fn default() -> Self {
+        Self {
+            cameras: Vec::new(),
+            camera: BTreeMap::new(),
+            slam2d: Default::default(),
+            vslam: Default::default(),
+            floor: Default::default(),
+            align: Default::default(),
+            min_tracked_share: 0.5,
         }
     }
 }
