@@ -36,7 +36,12 @@ fn main() {
         v.get(v.len() / 2).copied().unwrap_or(0.0)
     };
     let t = &run.timings;
-    let mapping: Vec<f64> = t.iter().map(|x| x.map_ms).filter(|&m| m > 0.0).collect();
+    let mapping: Vec<f64> = t
+        .iter()
+        .zip(&run.tracking.frames)
+        .filter(|(_, r)| r.keyframe.is_some())
+        .map(|(x, _)| x.map_ms)
+        .collect();
     println!(
         "median wall ms per frame: input {:.1}, extract {:.1}, track {:.1}; mapping {:.1} ms per keyframe (mean)",
         median(run.input_ms.clone()),
