@@ -23,6 +23,17 @@ pub(crate) struct RowKeys<'a> {
     pub tiles: &'a [Rect],
 }
 
+/// A row's rays: the world they are cast in, their common origin and what culls them.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Fan<'a> {
+    /// The room.
+    pub world: &'a World,
+    /// Where every ray starts, map frame.
+    pub origin: &'a Vector3<f64>,
+    /// The pixels' cull keys.
+    pub keys: &'a RowKeys<'a>,
+}
+
 /// The first surface seen by one pixel, compactly: NaN `t` where there is none.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct PixelHit {
@@ -130,52 +141,39 @@ impl RowCast {
         self.pixel(i).hit(origin, &self.dir_at(i))
     }
 
-    /// Casts every ray from `origin` against the room and the `candidates` (block index and
-    /// image rectangle, in order): a block counts for a pixel whose `keys` lie in its rectangle.
-    pub fn cast(
-        &mut self,
-        world: &World,
-        origin: &Vector3<f64>,
-        keys: &RowKeys,
-        candidates: impl IntoIterator<Item = (usize, Rect)>,
-    ) {
+    /// Casts every ray of `fan` against the room and the `candidates` (block index and image
+    /// rectangle, in order): a block counts for a pixel whose keys lie in its rectangle.
+    pub fn cast(&mut self, fan: Fan, candidates: &[(usize, Rect)]) {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { self.cast_avx2(world, origin, keys, candidates) };
+            return unsafe { self.cast_avx2(fan, candidates) };
         }
-        self.cast_any(world, origin, keys, candidates)
+        self.cast_any(fan, candidates)
     }
 
     /// [`RowCast::cast`] compiled for AVX2: the same operations in wider registers, so the same
     /// bits (no fused multiply-adds).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    unsafe fn cast_avx2(
-        &mut self,
-        world: &World,
-        origin: &Vector3<f64>,
-        keys: &RowKeys,
-        candidates: impl IntoIterator<Item = (usize, Rect)>,
-    ) {
-        self.cast_any(world, origin, keys, candidates)
+    unsafe fn cast_avx2(&mut self, fan: Fan, candidates: &[(usize, Rect)]) {
+        self.cast_any(fan, candidates)
     }
 
     #[inline(always)]
-    fn cast_any(
-        &mut self,
-        world: &World,
-        origin: &Vector3<f64>,
-        keys: &RowKeys,
-        candidates: impl IntoIterator<Item = (usize, Rect)>,
-    ) {
+    fn cast_any(&mut self, fan: Fan, candidates: &[(usize, Rect)]) {
+        let Fan {
+            world,
+            origin,
+            keys,
+        } = fan;
         if (0..3).any(|k| !(origin[k] >= 0.0 && origin[k] <= world.size[k])) {
             self.t.fill(f64::NAN);
             return;
         }
         self.room(world, origin);
         let n = self.t.len();
-        for (b, rect) in candidates {
+        for &(b, rect) in candidates {
             let block = &world.blocks[b];
             let lo: [f64; 3] = std::array::from_fn(|k| block.min[k] - origin[k]);
             let hi: [f64; 3] = std::array::from_fn(|k| block.max[k] - origin[k]);

@@ -3,7 +3,7 @@
 //! (Xtion) — in millimetres, 0 where there is no valid return.
 
 use crate::camera::{DepthModel, Device};
-use crate::cast::PixelHit;
+use crate::cast::{Fan, PixelHit};
 use crate::noise::{gauss, rng_for};
 use crate::render::{cast_rows, cull, RayTable, Rect};
 use crate::world::{Hit, World};
@@ -84,15 +84,16 @@ pub fn render_depth(
                     hits.iter().map(|h| h.map_or(nan, |h| h.point - proj)),
                 );
                 let keys = table.keys(row);
-                match &candidates {
-                    Some(c) => shadow.cast(world, &proj, &keys, table.in_row(c, row)),
-                    None => shadow.cast(
-                        world,
-                        &proj,
-                        &keys,
-                        (0..world.blocks.len()).map(|b| (b, EVERYWHERE)),
-                    ),
-                }
+                let fan = Fan {
+                    world,
+                    origin: &proj,
+                    keys: &keys,
+                };
+                let occluders = match &candidates {
+                    Some(c) => table.in_row(c, row),
+                    None => (0..world.blocks.len()).map(|b| (b, EVERYWHERE)).collect(),
+                };
+                shadow.cast(fan, &occluders);
                 let mut rng = rng(row);
                 for (i, o) in out.iter_mut().enumerate() {
                     let Some(hit) = hits[i] else { continue };

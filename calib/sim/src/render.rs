@@ -4,7 +4,7 @@
 //! that can cover it. A row's rays are cast together (`cast.rs`); rows run in parallel (rayon);
 //! every row's noise has its own seeded stream, so the result does not depend on threads.
 
-use crate::cast::{RowCast, RowKeys, TILE};
+use crate::cast::{Fan, RowCast, RowKeys, TILE};
 use crate::noise::{pixel_noise3, rng_for};
 use crate::world::{Hit, World};
 use calib_geom::camera::Intrinsics;
@@ -95,16 +95,13 @@ impl RayTable {
     }
 
     /// The candidates (from [`cull`]) whose rectangle reaches row `row`'s extent in y.
-    pub(crate) fn in_row<'a>(
-        &self,
-        candidates: &'a [(usize, Rect)],
-        row: usize,
-    ) -> impl Iterator<Item = (usize, Rect)> + 'a {
+    pub(crate) fn in_row(&self, candidates: &[(usize, Rect)], row: usize) -> Vec<(usize, Rect)> {
         let (ylo, yhi) = self.rows[row];
         candidates
             .iter()
-            .filter(move |(_, r)| r[2] <= yhi && r[3] >= ylo)
+            .filter(|(_, r)| r[2] <= yhi && r[3] >= ylo)
             .copied()
+            .collect()
     }
 }
 
@@ -184,7 +181,12 @@ pub(crate) fn cast_rows<T: Send + Copy + Default>(
         |(cast, spare), (row, out)| {
             let keys = table.keys(row);
             cast.rotate(&rot, &keys);
-            cast.cast(world, &origin, &keys, table.in_row(&candidates, row));
+            let fan = Fan {
+                world,
+                origin: &origin,
+                keys: &keys,
+            };
+            cast.cast(fan, &table.in_row(&candidates, row));
             row_fn(row, cast, spare, out);
         },
     );
