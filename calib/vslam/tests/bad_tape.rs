@@ -4,7 +4,7 @@
 use calib_tape::msg::{CameraInfo, Header, Image};
 use calib_tape::{topics, TapeWriter};
 use calib_vslam::{run_tape, SlamConfig, TapeOptions, TrackState};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 const W: u32 = 64;
 const H: u32 = 48;
@@ -60,7 +60,7 @@ fn tape(name: &str, color_encoding: &str, depth_encoding: &str, with_info: bool)
     path
 }
 
-fn run(path: &PathBuf) -> Result<calib_vslam::CameraRun, calib_vslam::VslamError> {
+fn run(path: &Path) -> Result<calib_vslam::CameraRun, calib_vslam::VslamError> {
     let opts = TapeOptions {
         camera: "cam".into(),
         subsample: calib_vslam::sequence::Subsample::default(),
