@@ -43,7 +43,7 @@ pub fn fuse_neighbors(map: &mut Map, kf: KfId) {
 }
 
 /// Projects `points` into keyframe `kf` and merges or adds observations.
-fn fuse_into(map: &mut Map, kf: KfId, points: &[PointId]) {
+pub fn fuse_into(map: &mut Map, kf: KfId, points: &[PointId]) {
     for &p in points {
         if map.points[p].bad || map.points[p].obs.contains_key(&kf) {
             continue;

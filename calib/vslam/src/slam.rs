@@ -4,6 +4,7 @@
 use crate::frame::{Frame, FrameConfig, RgbdFrame};
 use crate::keyframe::KfId;
 use crate::local_mapping::{self, MappingConfig};
+use crate::loop_closing::{LoopCloser, LoopClosingConfig};
 use crate::map::Map;
 use crate::output::LoopRecord;
 use crate::pose_opt::unit;
@@ -21,6 +22,8 @@ pub struct SlamConfig {
     pub tracking: TrackingConfig,
     /// Keyframe decisions, culling and local bundle adjustment.
     pub mapping: MappingConfig,
+    /// Place recognition, loop verification and correction.
+    pub loop_closing: LoopClosingConfig,
 }
 
 /// Tracking outcome of one frame.
@@ -73,6 +76,7 @@ pub struct Slam {
     last_kf_frame: usize,
     last_reloc_frame: Option<usize>,
     loops: Vec<LoopRecord>,
+    closer: LoopCloser,
     timings: Vec<FrameTiming>,
 }
 
@@ -112,6 +116,7 @@ impl Slam {
             last_kf_frame: 0,
             last_reloc_frame: None,
             loops: Vec::new(),
+            closer: LoopCloser::default(),
             timings: Vec::new(),
         }
     }
@@ -136,6 +141,7 @@ impl Slam {
                 .map
                 .add_keyframe(cur.frame.clone(), cur.t_cw, &cur.points);
             local_mapping::run(&mut self.map, kf, &self.cfg.mapping);
+            self.close_loop(kf);
             (self.ref_kf, self.last_kf_frame, keyframe) = (kf, index, Some(kf));
             cur.t_cw = self.map.kfs[kf].t_cw;
         }
@@ -288,6 +294,19 @@ impl Slam {
             t_cw: unit(cur.t_cw),
             points: cur.points,
         });
+    }
+
+    /// Runs loop closing for new keyframe `kf` (when enabled); a correction also moves the last frame.
+    fn close_loop(&mut self, kf: KfId) {
+        let cfg = &self.cfg.loop_closing;
+        if let Some(l) = cfg
+            .enabled
+            .then(|| self.closer.process(&mut self.map, kf, cfg))
+            .flatten()
+        {
+            self.loops.push(l);
+            self.refresh_last_frame();
+        }
     }
 
     /// Re-derives the last frame's pose from its reference keyframe, which mapping may have moved.
