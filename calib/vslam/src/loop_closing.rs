@@ -94,6 +94,13 @@ impl LoopCloser {
         for cand in self.consistent_candidates(map, kf, cfg) {
             if let Some(v) = verify(map, kf, cand, cfg) {
                 let inliers = v.matches.len();
+                let old = map.kfs[kf].t_cw;
+                let correction = (
+                    (v.t_cw.inverse().translation.vector - old.inverse().translation.vector)
+                        .norm(),
+                    v.t_cw.rotation.angle_to(&old.rotation).to_degrees(),
+                );
+                let frames = (map.kfs[kf].frame.index, map.kfs[cand].frame.index);
                 loop_correct::correct(map, kf, &v, &self.loop_edges, cfg);
                 self.loop_edges.push((kf, cand));
                 self.last_loop = Some(kf);
@@ -102,6 +109,8 @@ impl LoopCloser {
                     keyframe: kf,
                     matched: cand,
                     inliers,
+                    frames,
+                    correction,
                 });
             }
         }

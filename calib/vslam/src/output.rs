@@ -7,7 +7,7 @@ use calib_geom::{write_tum, StampedPose, Trajectory};
 use std::path::Path;
 
 /// A loop closure as reported in tracking.json.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct LoopRecord {
     /// The keyframe that closed the loop.
     pub keyframe: usize,
@@ -15,6 +15,10 @@ pub struct LoopRecord {
     pub matched: usize,
     /// Inlier correspondences of the verification.
     pub inliers: usize,
+    /// Input-frame indices of the two keyframes.
+    pub frames: (usize, usize),
+    /// How far the verification moved the closing keyframe: metres and degrees.
+    pub correction: (f64, f64),
 }
 
 /// What tracking.json holds: one record per frame fed, map totals, loop closures.

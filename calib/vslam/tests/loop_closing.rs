@@ -1,0 +1,67 @@
+//! Loop closing on real data: the 7-Scenes RedKitchen sequence revisits the kitchen; keyframe
+//! ATE against the KinectFusion reference with loop closing on and off.
+
+use calib_geom::{StampedPose, Trajectory};
+use calib_metrics::{ate, AteConfig};
+use calib_vslam::dataset::SevenScenes;
+use calib_vslam::output::keyframe_trajectory;
+use calib_vslam::{Slam, SlamConfig};
+
+/// Runs the SLAM over every `step`-th of the first `n` frames; returns it with the reference.
+fn run(n: usize, step: usize, loops: bool) -> Option<(Slam, Trajectory)> {
+    let dir = calib_testdata::shared("rgbd/7scenes-redkitchen", "loop_closing_redkitchen")?;
+    let seq = SevenScenes::open(&dir).unwrap();
+    let mut cfg = SlamConfig::default();
+    cfg.loop_closing.enabled = loops;
+    let mut slam = Slam::new(cfg);
+    let mut reference = Vec::new();
+    for i in (0..n.min(seq.len)).step_by(step) {
+        let f = seq.frame(i).unwrap();
+        slam.track(&f).unwrap();
+        reference.push(StampedPose {
+            t: f.stamp,
+            pose: seq.pose(i).unwrap(),
+        });
+    }
+    Some((slam, Trajectory::new(reference).unwrap()))
+}
+
+#[test]
+fn redkitchen_loop_closing_on_and_off() {
+    let Some((on, reference)) = run(1000, 1, true) else {
+        return;
+    };
+    let (off, _) = run(1000, 1, false).expect("data present");
+    let ate_of = |s: &Slam| {
+        ate(&reference, &keyframe_trajectory(s), &AteConfig::default())
+            .unwrap()
+            .translation
+            .rmse
+    };
+    let (a_on, a_off) = (ate_of(&on), ate_of(&off));
+    eprintln!(
+        "redkitchen 1000: loops {:?}; keyframes {} / {}; keyframe ATE on {a_on:.4} m, off {a_off:.4} m",
+        on.loop_closures(),
+        keyframe_trajectory(&on).len(),
+        keyframe_trajectory(&off).len()
+    );
+    assert!(off.loop_closures().is_empty());
+    // The relative pose of each loop's two keyframes, against the reference, both runs.
+    for l in on.loop_closures() {
+        let (a, b) = l.frames;
+        let (sa, sb) = (reference.poses()[a].t, reference.poses()[b].t);
+        let rel = |t: &Trajectory| {
+            let (pa, pb) = (t.pose_at(sa).unwrap(), t.pose_at(sb).unwrap());
+            pb.inverse() * pa
+        };
+        let truth = rel(&reference);
+        for (name, s) in [("on", &on), ("off", &off)] {
+            let e = truth.inverse() * rel(&keyframe_trajectory(s));
+            eprintln!(
+                "loop {a}->{b} {name}: relative pose off the reference by {:.4} m {:.3} deg",
+                e.translation.vector.norm(),
+                e.rotation.angle().to_degrees()
+            );
+        }
+    }
+}
