@@ -96,8 +96,7 @@ impl LoopCloser {
                 let inliers = v.matches.len();
                 let old = map.kfs[kf].t_cw;
                 let correction = (
-                    (v.t_cw.inverse().translation.vector - old.inverse().translation.vector)
-                        .norm(),
+                    (v.t_cw.inverse().translation.vector - old.inverse().translation.vector).norm(),
                     v.t_cw.rotation.angle_to(&old.rotation).to_degrees(),
                 );
                 let frames = (map.kfs[kf].frame.index, map.kfs[cand].frame.index);

@@ -5,33 +5,37 @@ use calib_geom::{StampedPose, Trajectory};
 use calib_metrics::{ate, AteConfig};
 use calib_vslam::dataset::SevenScenes;
 use calib_vslam::output::keyframe_trajectory;
+use calib_vslam::sequence::{self, Subsample};
 use calib_vslam::{Slam, SlamConfig};
 
-/// Runs the SLAM over every `step`-th of the first `n` frames; returns it with the reference.
-fn run(n: usize, step: usize, loops: bool) -> Option<(Slam, Trajectory)> {
+/// The whole sequence through the SLAM with loop closing on or off, and the reference poses.
+fn run(loops: bool) -> Option<(Slam, Trajectory)> {
     let dir = calib_testdata::shared("rgbd/7scenes-redkitchen", "loop_closing_redkitchen")?;
     let seq = SevenScenes::open(&dir).unwrap();
     let mut cfg = SlamConfig::default();
     cfg.loop_closing.enabled = loops;
-    let mut slam = Slam::new(cfg);
-    let mut reference = Vec::new();
-    for i in (0..n.min(seq.len)).step_by(step) {
-        let f = seq.frame(i).unwrap();
-        slam.track(&f).unwrap();
-        reference.push(StampedPose {
-            t: f.stamp,
+    let slam = sequence::run(
+        (0..seq.len).map(|i| seq.frame(i)),
+        cfg,
+        Subsample::default(),
+    );
+    let stamps = slam.as_ref().unwrap().records().iter().map(|r| r.stamp);
+    let reference = stamps
+        .zip(0..)
+        .map(|(t, i)| StampedPose {
+            t,
             pose: seq.pose(i).unwrap(),
-        });
-    }
-    Some((slam, Trajectory::new(reference).unwrap()))
+        })
+        .collect();
+    Some((slam.unwrap(), Trajectory::new(reference).unwrap()))
 }
 
 #[test]
 fn redkitchen_loop_closing_on_and_off() {
-    let Some((on, reference)) = run(1000, 1, true) else {
+    let Some((on, reference)) = run(true) else {
         return;
     };
-    let (off, _) = run(1000, 1, false).expect("data present");
+    let (off, _) = run(false).expect("data present");
     let ate_of = |s: &Slam| {
         ate(&reference, &keyframe_trajectory(s), &AteConfig::default())
             .unwrap()
