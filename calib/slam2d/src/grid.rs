@@ -9,8 +9,8 @@ use crate::beams::Beams;
 use calib_geom::Pose2;
 use std::sync::Arc;
 
-/// Tiles are `TILE × TILE` cells (16 × 16: a beam crossing a shared tile copies 4 KB, not 16).
-pub const TILE_SHIFT: i32 = 4;
+/// Tiles are `TILE × TILE` cells (32 × 32; 16 × 16 was tried, see docs/slam2d.md).
+pub const TILE_SHIFT: i32 = 5;
 /// Tile side in cells.
 pub const TILE: i32 = 1 << TILE_SHIFT;
 const TILE_MASK: i32 = TILE - 1;
