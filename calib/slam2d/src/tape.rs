@@ -30,9 +30,9 @@ fn tape_err(path: &Path, e: impl std::fmt::Display) -> SlamError {
     }
 }
 
-/// Reads `path`: every `/scan` with the odometry pose interpolated at its stamp, and the
-/// `base_link → laser` mount (chained through `/tf_static`), which must be level within
-/// `cfg.max_laser_tilt`.
+/// Reads `path`: every `/scan`, placed at its middle beam's instant, with the odometry pose
+/// interpolated there, and the `base_link → laser` mount (chained through `/tf_static`), which
+/// must be level within `cfg.max_laser_tilt`.
 pub fn read_tape(path: &Path, cfg: &SlamConfig) -> Result<(SlamInput, TapeReport), SlamError> {
     let tape = Tape::open(path).map_err(|e| tape_err(path, e))?;
     let scans: Vec<(u64, LaserScan)> = tape.read(topics::SCAN).map_err(|e| tape_err(path, e))?;
@@ -67,7 +67,7 @@ pub fn read_tape(path: &Path, cfg: &SlamConfig) -> Result<(SlamInput, TapeReport
     let track = odometry_track(&odom, &mut report);
     let mut out = Vec::with_capacity(scans.len());
     for (_, s) in &scans {
-        let t = s.header.stamp.to_secs_f64();
+        let t = s.header.stamp.to_secs_f64() + mid_sweep(s);
         let Some(pose) = interpolate(&track, t) else {
             report.outside_odometry += 1;
             continue;
@@ -89,6 +89,19 @@ pub fn read_tape(path: &Path, cfg: &SlamConfig) -> Result<(SlamInput, TapeReport
         },
         report,
     ))
+}
+
+/// Seconds from a scan's stamp (its first beam, REP 117) to its middle beam. A scanner that
+/// moves during its sweep is matched, in effect, where it was at the middle beam, so the scan
+/// is placed in time there: otherwise the robot trajectory lags by half a sweep (9.4 ms for a
+/// 270° scanner at 40 Hz) and every camera's time offset and mount inherit it.
+fn mid_sweep(s: &LaserScan) -> f64 {
+    let dt = s.time_increment as f64;
+    if dt.is_finite() && dt > 0.0 && !s.ranges.is_empty() {
+        dt * (s.ranges.len() - 1) as f64 / 2.0
+    } else {
+        0.0
+    }
 }
 
 /// The reference poses of `base_link` on `/ground_truth/base_pose` as `(stamp, pose)`, if any.
@@ -170,4 +183,24 @@ fn interpolate(track: &[(f64, Pose2)], t: f64) -> Option<Pose2> {
     }
     let (a, b) = (track[i - 1], track[i]);
     Some(a.1.interpolate(&b.1, (t - a.0) / (b.0 - a.0)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_scan_is_placed_at_its_middle_beam() {
+        let mut s = LaserScan {
+            ranges: vec![1.0; 1081],
+            time_increment: 0.25 / 360.0 / 40.0,
+            ..Default::default()
+        };
+        // 270° at 0.25° and 40 Hz: the middle beam is 540 beams, 9.375 ms, after the first.
+        assert!((mid_sweep(&s) - 0.009375).abs() < 1e-9);
+        s.time_increment = 0.0;
+        assert_eq!(mid_sweep(&s), 0.0, "a scanner that gives no beam timing");
+        s.time_increment = f32::NAN;
+        assert_eq!(mid_sweep(&s), 0.0);
+    }
 }

@@ -84,7 +84,8 @@ pub fn nearest(hit: (f32, f32), means: &[Mean], point_to_line: bool, delta_q: f3
         }
     }
     if d2nd.is_finite() {
-        let (ux, uy) = ((m2[0] - m1[0]) as f32, (m2[1] - m1[1]) as f32);
+        // In f32: two means of a window can be further apart than i16 spans.
+        let (ux, uy) = (m2[0] as f32 - m1[0] as f32, m2[1] as f32 - m1[1] as f32);
         let len2 = ux * ux + uy * uy;
         if len2 > 0.25 * delta_q * delta_q {
             let (px, py) = (hit.0 - m1[0] as f32, hit.1 - m1[1] as f32);

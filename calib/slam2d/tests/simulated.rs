@@ -10,8 +10,8 @@ use common::to_traj;
 
 #[test]
 fn simulated_thesis_drive_against_the_truth() {
-    // The laser's mount is the robot's reference here: its nominal mount is the true one (the
-    // simulator otherwise perturbs every nominal mount, the laser's too, by ~2 cm / 2°).
+    // The laser's mount is the robot's reference: its nominal mount is the true one (the
+    // simulator's default; the cameras' nominal mounts are zeroed here too, which is harmless).
     let text = "extends = \"thesis\"\nname = \"thesis_laser_only\"\ncameras = []\n\
                 [nominal]\ntranslation_std = 0.0\nrotation_std_deg = 0.0\n";
     let scenario = Scenario::from_toml(text, "test").expect("scenario");
