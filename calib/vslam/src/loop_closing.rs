@@ -35,6 +35,17 @@ pub struct LoopClosingConfig {
     pub essential_weight: usize,
     /// Levenberg–Marquardt iterations of the pose-graph optimisation (default 20).
     pub pgo_iterations: usize,
+    /// A verified loop is accepted only if its correction is drift the SLAM could have made:
+    /// at most this many metres per metre travelled between the two keyframes, plus
+    /// `min_correction_m` (default 0.05). A repeating texture (a tiled floor) can pass the
+    /// geometric check at the wrong tile; the correction then is a whole tile.
+    pub max_drift_per_m: f64,
+    /// The same for rotation, degrees per metre travelled, plus `min_correction_deg` (default 1.0).
+    pub max_drift_deg_per_m: f64,
+    /// Correction always allowed, metres (default 0.05).
+    pub min_correction_m: f64,
+    /// Correction always allowed, degrees (default 2.0).
+    pub min_correction_deg: f64,
 }
 
 impl Default for LoopClosingConfig {
@@ -50,6 +61,10 @@ impl Default for LoopClosingConfig {
             min_inliers: 40,
             essential_weight: 100,
             pgo_iterations: 20,
+            max_drift_per_m: 0.05,
+            max_drift_deg_per_m: 1.0,
+            min_correction_m: 0.05,
+            min_correction_deg: 2.0,
         }
     }
 }
@@ -72,6 +87,23 @@ pub fn connected(map: &Map, kf: KfId, weight: usize) -> BTreeSet<KfId> {
         .filter(|(&k, &w)| w >= weight && !map.kfs[k].bad)
         .map(|(&k, _)| k)
         .collect()
+}
+
+/// Metres the camera travelled from keyframe `from` to keyframe `to`, through the keyframes
+/// between them.
+fn travelled(map: &Map, from: KfId, to: KfId) -> f64 {
+    let centre = |k: KfId| map.kfs[k].t_cw.inverse().translation.vector;
+    let ids: Vec<KfId> = (from..=to).filter(|&k| !map.kfs[k].bad).collect();
+    ids.windows(2)
+        .map(|w| (centre(w[1]) - centre(w[0])).norm())
+        .sum()
+}
+
+/// Whether a loop correction of (metres, degrees) is drift the SLAM could have made over
+/// `travelled` metres.
+fn plausible((m, deg): (f64, f64), travelled: f64, cfg: &LoopClosingConfig) -> bool {
+    m <= cfg.min_correction_m + cfg.max_drift_per_m * travelled
+        && deg <= cfg.min_correction_deg + cfg.max_drift_deg_per_m * travelled
 }
 
 impl LoopCloser {
@@ -99,6 +131,9 @@ impl LoopCloser {
                     (v.t_cw.inverse().translation.vector - old.inverse().translation.vector).norm(),
                     v.t_cw.rotation.angle_to(&old.rotation).to_degrees(),
                 );
+                if !plausible(correction, travelled(map, cand, kf), cfg) {
+                    continue;
+                }
                 let frames = (map.kfs[kf].frame.index, map.kfs[cand].frame.index);
                 loop_correct::correct(map, kf, &v, &self.loop_edges, cfg);
                 self.loop_edges.push((kf, cand));
@@ -158,5 +193,22 @@ impl LoopCloser {
         }
         self.groups = next;
         enough
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_correction_larger_than_plausible_drift_is_refused() {
+        let cfg = LoopClosingConfig::default();
+        // A lap of 12 m that drifted 0.28 m and 4.6°: a real loop.
+        assert!(plausible((0.28, 4.6), 12.0, &cfg));
+        // The wrong tile of a tiled floor 10 m later: 0.87 m.
+        assert!(!plausible((0.87, 0.7), 10.0, &cfg));
+        // Small corrections are always allowed, even right after the start.
+        assert!(plausible((0.04, 1.5), 0.0, &cfg));
+        assert!(!plausible((0.1, 20.0), 12.0, &cfg));
     }
 }
