@@ -42,7 +42,8 @@ fn run_with(
     test: &str,
 ) -> (SlamResult, usize) {
     let (mut input, report) = tape::read_tape(tape_path, &cfg).expect("read tape");
-    assert_eq!(report.outside_odometry, 0);
+    // A scan is placed at its middle beam; the last one may then end past the last odometry.
+    assert!(report.outside_odometry <= 1, "{report:?}");
     if let Some(d) = drift {
         d.apply_to(&mut input);
     }
@@ -272,7 +273,8 @@ fn breezyslam_maps_cleanly() {
         ..SlamConfig::default()
     };
     let (res, n) = run_with(cfg, &t, None, test);
-    assert_eq!(n, 756);
+    // 756 scans; the last, placed at its middle beam, ends past the last odometry reading.
+    assert_eq!(n, 755);
     let (slam, odo) = (crispness(&res.grid), crispness(&odometry_map(&t, &res)));
     eprintln!(
         "breezyslam: {} updates, crispness {slam:.3} (odometry map {odo:.3})",
