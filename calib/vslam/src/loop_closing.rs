@@ -37,7 +37,7 @@ pub struct LoopClosingConfig {
     pub pgo_iterations: usize,
     /// A verified loop is accepted only if its correction is drift the SLAM could have made:
     /// at most this many metres per metre travelled between the two keyframes, plus
-    /// `min_correction_m` (default 0.05). A repeating texture (a tiled floor) can pass the
+    /// `min_correction_m` (default 0.03: visual SLAM drifts 1–3 % of the path). A repeating texture (a tiled floor) can pass the
     /// geometric check at the wrong tile; the correction then is a whole tile.
     pub max_drift_per_m: f64,
     /// The same for rotation, degrees per metre travelled, plus `min_correction_deg` (default 1.0).
@@ -61,7 +61,7 @@ impl Default for LoopClosingConfig {
             min_inliers: 40,
             essential_weight: 100,
             pgo_iterations: 20,
-            max_drift_per_m: 0.05,
+            max_drift_per_m: 0.03,
             max_drift_deg_per_m: 1.0,
             min_correction_m: 0.05,
             min_correction_deg: 2.0,
@@ -205,8 +205,9 @@ mod tests {
         let cfg = LoopClosingConfig::default();
         // A lap of 12 m that drifted 0.28 m and 4.6°: a real loop.
         assert!(plausible((0.28, 4.6), 12.0, &cfg));
-        // The wrong tile of a tiled floor 10 m later: 0.87 m.
+        // The wrong tile of a tiled floor 10 m and 22 m later: 0.87 m and 0.85 m.
         assert!(!plausible((0.87, 0.7), 10.0, &cfg));
+        assert!(!plausible((0.85, 0.2), 22.0, &cfg));
         // Small corrections are always allowed, even right after the start.
         assert!(plausible((0.04, 1.5), 0.0, &cfg));
         assert!(!plausible((0.1, 20.0), 12.0, &cfg));
