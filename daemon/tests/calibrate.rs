@@ -1,20 +1,9 @@
 //! `calibctl calibrate` end to end on a simulated straight drive: the files, the JSON schema of
 //! issue 7 (printed and written), and the refusal with its reason.
 
-use std::process::Command;
+mod common;
 
-fn calibctl(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_calibctl"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "calibctl {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
+use common::calibctl;
 
 #[test]
 fn calibrate_writes_and_prints_the_extrinsics_schema() {

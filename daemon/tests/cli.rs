@@ -1,20 +1,10 @@
 //! `calibctl` end to end: import a real log, inspect it, export a trajectory, read a cut tape.
 
+mod common;
+
+use common::calibctl;
 use std::path::Path;
 use std::process::Command;
-
-fn calibctl(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_calibctl"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "calibctl {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
 
 #[test]
 fn import_info_export_on_the_breezyslam_log() {
