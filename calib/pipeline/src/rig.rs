@@ -117,14 +117,7 @@ impl CameraFrames {
 
 /// The cameras on a tape: names with a depth or color stream, in name order.
 pub fn cameras_on_tape(tape: &Tape) -> Vec<String> {
-    let mut names: Vec<String> = tape
-        .topics()
-        .iter()
-        .filter_map(|t| topics::camera_of(&t.topic).map(str::to_string))
-        .collect();
-    names.sort();
-    names.dedup();
-    names
+    tape.cameras()
 }
 
 /// The planar part (x, y, yaw) of a pose.

@@ -24,16 +24,21 @@ pub struct MapImage {
     pub resolution: f64,
 }
 
+/// An image with no pixels: nothing of `grid` was seen.
+fn empty(grid: &Grid) -> MapImage {
+    MapImage {
+        width: 0,
+        height: 0,
+        pixels: vec![],
+        origin: [0.0, 0.0],
+        resolution: grid.delta(),
+    }
+}
+
 /// Renders the seen part of `grid`.
 pub fn render(grid: &Grid) -> MapImage {
     let Some((x0, y0, x1, y1)) = grid.bounds() else {
-        return MapImage {
-            width: 0,
-            height: 0,
-            pixels: vec![],
-            origin: [0.0, 0.0],
-            resolution: grid.delta(),
-        };
+        return empty(grid);
     };
     // Crop to the cells that were seen.
     let (mut a0, mut b0, mut a1, mut b1) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
@@ -45,13 +50,7 @@ pub fn render(grid: &Grid) -> MapImage {
         }
     }
     if a0 > a1 {
-        return MapImage {
-            width: 0,
-            height: 0,
-            pixels: vec![],
-            origin: [0.0, 0.0],
-            resolution: grid.delta(),
-        };
+        return empty(grid);
     }
     let (w, h) = ((a1 - a0 + 1) as usize, (b1 - b0 + 1) as usize);
     let mut pixels = vec![205u8; w * h];

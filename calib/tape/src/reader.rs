@@ -1,6 +1,6 @@
 //! Reading a tape: through its index when the summary is there, by scanning its records when not.
 
-use crate::{cdr, msg::RosMessage, recover, TapeError};
+use crate::{cdr, msg::RosMessage, recover, topics, TapeError};
 use mcap::sans_io::indexed_reader::{IndexedReadEvent, IndexedReader, IndexedReaderOptions};
 use mcap::{Channel, Summary};
 use std::collections::{BTreeMap, BTreeSet};
@@ -218,6 +218,18 @@ impl Tape {
     /// True when the tape is read through its summary's index, false when its records were scanned.
     pub fn indexed(&self) -> bool {
         self.indexed
+    }
+
+    /// The cameras that have a per-camera topic (`/<cam>/color/…`, `/<cam>/depth…`), sorted.
+    pub fn cameras(&self) -> Vec<String> {
+        let mut names: Vec<String> = self
+            .topics()
+            .iter()
+            .filter_map(|t| topics::camera_of(&t.topic).map(str::to_string))
+            .collect();
+        names.sort();
+        names.dedup();
+        names
     }
 
     /// The topics, sorted by name.

@@ -84,13 +84,7 @@ pub struct CameraRun {
 
 /// Cameras on the tape with both a color and a depth stream, sorted by name.
 pub fn cameras_on_tape(tape: &Tape) -> Vec<String> {
-    let mut cams: Vec<String> = tape
-        .topics()
-        .iter()
-        .filter_map(|t| topics::camera_of(&t.topic).map(str::to_string))
-        .collect();
-    cams.sort();
-    cams.dedup();
+    let mut cams = tape.cameras();
     cams.retain(|c| CameraTopics::find(tape, c).is_some());
     cams
 }
